@@ -1,0 +1,53 @@
+# All set-up is here: the first target run creates .venv from pyproject.toml.
+PYTHON ?= python3
+VENV := .venv
+BIN := $(VENV)/bin
+STAMP := $(VENV)/.installed
+export PYTHONHASHSEED := 0
+export PIP_DISABLE_PIP_VERSION_CHECK := 1
+
+.PHONY: regenerate emit compare check test lint format validate bench stability clean-venv
+
+$(STAMP): pyproject.toml
+	$(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install --quiet --upgrade pip
+	$(BIN)/python -m pip install --quiet -e ".[derive,dev,plot]"
+	touch $(STAMP)
+
+## regenerate: re-derive everything, write generated/ and reports/comparison.{md,json}
+regenerate: $(STAMP)
+	$(BIN)/python -m derivation all
+
+emit: $(STAMP)
+	$(BIN)/python -m derivation emit
+
+## compare: only the derived-vs-paper report
+compare: $(STAMP)
+	$(BIN)/python -m derivation compare
+
+## check: fail if the committed generated/ is stale
+check: $(STAMP)
+	$(BIN)/python -m derivation check
+
+## test: freshness check, then the test suite (long validations excluded)
+test: $(STAMP) check
+	$(BIN)/python -m pytest -m "not validate" -q
+
+lint: $(STAMP)
+	$(BIN)/ruff check .
+	$(BIN)/ruff format --check .
+
+format: $(STAMP)
+	$(BIN)/ruff format .
+	$(BIN)/ruff check --fix .
+
+## validate: long validations (marker 'validate')
+validate: $(STAMP)
+	$(BIN)/python -m pytest -m validate -q
+
+## bench: benchmarks, reports/bench.md
+bench: $(STAMP)
+	$(BIN)/python -m benchmarks
+
+clean-venv:
+	rm -rf $(VENV)
