@@ -16,7 +16,7 @@ from sympy.printing.numpy import NumPyPrinter
 
 from . import relations as rel
 from .evolution import COEFFICIENT_NAMES, derive
-from .model import R, T, a, b, eta_n, eta_t, m, q
+from .model import R, T, a, b, eps_n, eta_n, eta_t, m, q
 
 SOURCE_DIR = Path(__file__).resolve().parent
 COMMAND = "python -m derivation (make regenerate)"
@@ -115,9 +115,15 @@ def formulas_source():
                       "<cos^2 theta> = 1/3 + (6/5) x, eqs. (11), (89), (96)."),
         emit_function("riccati", [r, *cs], riccati,
                       "a0, a1, a2 of dx/dtau = -a0 - a1 x - a2 x^2 at fixed r, eqs. (97), (97a)."),
-        emit_function("smooth_limit_K0", [sp.Symbol("eps_n", real=True)],
-                      {"K0": rel.smooth_limit_K0()},
+        emit_function("riccati_solution", [rel.a0, rel.a1, rel.a2], rel.riccati_stable(),
+                      "tau_rel = 2/D and x_inf = -2 a0/(a1 + D), D = sqrt(a1^2 - 4 a0 a2): the"
+                      " solution (98) of eq. (97); the printed (rel_time) D/2 is a typo."),
+        emit_function("x_regular_start", cs, {"x": rel.x_regular_start()},
+                      "x(0+) for a spin-free start r(0) = 0: the regular solution of eq. (92)."),
+        emit_function("smooth_limit_K0", [eps_n], {"K0": rel.smooth_limit_K0()},
                       "K0 = lim_{eps_t->1} <cos^2>_inf - 1/3 of the linear theory, eq. (20)."),
+        emit_function("smooth_limit_K0_exact", [eps_n], {"K0": rel.smooth_limit_exact()},
+                      "The same limit of the exact fixed point of eqs. (88) = (92) = 0."),
     ]
     return _header() + "\nimport numpy\n\n\n" + "\n\n".join(parts)
 

@@ -124,3 +124,46 @@ def r_inf_stable():
     """Eq. (93) without cancellation or overflow: with u = (A - C)/(2B),
     u + sqrt(1 + u^2) = exp(asinh(u)), accurate for either sign of A - C and any size of u."""
     return sp.exp(sp.asinh((A - C) / (2 * B)))
+
+
+def riccati_stable():
+    """tau_rel = 2/D and x_inf = -2 a0/(a1 + D) = (D - a1)/(2 a2) (no cancellation as a2 -> 0)."""
+    D = sp.sqrt(a1**2 - 4 * a0 * a2)
+    stable = -2 * a0 / (a1 + D)
+    assert sp.simplify(stable - riccati_solution()["x_inf"]) == 0
+    return {"tau_rel": 2 / D, "x_inf": stable, "D": D}
+
+
+def x_regular_start():
+    """x(0+) for a spin-free start, r(0) = 0: eq. (92) ~ -(B x + C0/20)/r as r -> 0, whose only
+    regular solution starts at x = -C0/(20 B); meanwhile r ~ B tau, from eq. (88)."""
+    residue = sp.limit(r * x_rate(), r, 0)
+    (sol,) = sp.solve(residue, x)
+    return sp.simplify(sol)
+
+
+@lru_cache(maxsize=None)
+def smooth_limit_exact():
+    """K0 of the full nonlinear fixed point, eqs. (88) = (92) = 0, as eps_t -> 1.
+
+    With y = B r held fixed, eta_t -> 0 reduces eq. (88) to A y = (1 - x/2) y^2 and eq. (92) to a
+    quadratic in x; the root continuous with the linear K0 is taken (rationalised form).
+    """
+    coeffs, _ = derive()
+    y = sp.Symbol("y", positive=True)
+    lim = {}
+    for name, expr in (("r", r_rate() * B), ("x", x_rate())):
+        e = substitute(expr.subs(r, y / B), coeffs)
+        lim[name] = sp.factor(sp.cancel(sp.together(e)).subs(eta_t, 0))
+    (y_of_x,) = sp.solve(lim["r"], y)
+    quad = sp.Poly(sp.numer(sp.together(lim["x"].subs(y, y_of_x))), x)
+    if quad.degree() != 2:
+        raise ValueError(f"smooth limit: expected a quadratic in x, got degree {quad.degree()}")
+    c2, c1, c0 = (sp.factor(c.subs(eta_n, (1 + eps_n) / 2)) for c in quad.all_coeffs())
+    grid = [sp.Rational(k, 10) for k in range(11)]
+    signs = {sp.sign(c1.subs(eps_n, e)) for e in grid}
+    if len(signs) != 1:
+        raise ValueError("smooth limit: the linear coefficient changes sign on eps_n in [0, 1]")
+    x_exact = -2 * c0 / (c1 + signs.pop() * sp.sqrt(sp.expand(c1**2 - 4 * c2 * c0)))
+    assert sp.simplify(sp.Rational(6, 5) * (-c0 / c1) - smooth_limit_K0()) == 0, "must equal eq. (20)"
+    return sp.Rational(6, 5) * x_exact

@@ -1,0 +1,219 @@
+"""Theory numerics on the generated formulas: steady state, smooth limit, relaxation, time evolution.
+
+No coefficient or relation is typed here: everything comes from generated/ (derived by
+`python -m derivation`).  Time is tau = omega_E t with omega_E as the paper defines it; the
+paper's printed coefficients (coefficients="paper") correspond to tau' = (4/3) omega_E t.
+
+Smooth spheres, eps_t = 1 exactly: rotation decouples, r has no steady state and <cos^2 theta>
+relaxes to 1/3.  steady_state() then reports r = inf, x = 0, cos2 = 1/3 (the paper's isolated
+point); the limit eps_t -> 1 of the rough theory is smooth_limit() (K0, eq. 20).
+"""
+
+from dataclasses import dataclass, fields
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+import generated
+
+_METHODS = ("linear", "exact")
+_SOURCES = ("derived", "paper")
+
+
+def _choice(name, value, allowed):
+    if value not in allowed:
+        raise ValueError(f"{name} must be one of {', '.join(map(repr, allowed))}; got {value!r}")
+    return value
+
+
+def coefficient_values(eps_n, eps_t, q, *, coefficients="derived", one_minus_eps_t=None):
+    """A..B1 from generated/ (derived, eqs. 13, 15-18) or as printed (coefficients='paper')."""
+    _choice("coefficients", coefficients, _SOURCES)
+    fn = generated.coefficients if coefficients == "derived" else generated.paper_coefficients
+    return fn(eps_n, eps_t, q, one_minus_eps_t=one_minus_eps_t)
+
+
+class _Result:
+    """Attribute and key access to a result."""
+
+    def __getitem__(self, key):
+        return getattr(self, key)
+
+    def keys(self):
+        return [f.name for f in fields(self)]
+
+
+@dataclass(frozen=True)
+class SteadyState(_Result):
+    r: np.ndarray  # R/T
+    x: np.ndarray  # b T R/(q m^2 a^2), eq. (89)
+    cos2: np.ndarray  # <cos^2 theta>_inf
+
+
+def _smooth_mask(eps_t, one_minus_eps_t, shape):
+    d = 1.0 - np.asarray(eps_t, float) if one_minus_eps_t is None else np.asarray(one_minus_eps_t, float)
+    return np.broadcast_to(d == 0.0, shape)
+
+
+def _exact_fixed_point(c, r0, iterations=60):
+    """Physical root of eqs. (88) = (92) = 0 by Newton in ln r from the linear root r0.
+
+    x is eliminated with eq. (88): (1 - x/2) = (B + A r)/(r (C + B r)).
+    """
+
+    def residual(lr):
+        r = np.exp(lr)
+        s = (c["B"] + c["A"] * r) / (r * (c["C"] + c["B"] * r))
+        x = 2.0 * (1.0 - s)
+        return generated.rhs_rx(r, x, **c)["dx"], x
+
+    lr = np.log(r0)
+    for _ in range(iterations):
+        f, _x = residual(lr)
+        h = 1e-6 * np.maximum(1.0, np.abs(lr))
+        df = (residual(lr + h)[0] - residual(lr - h)[0]) / (2 * h)
+        step = np.where(df != 0, f / np.where(df != 0, df, 1.0), 0.0)
+        lr = lr - np.clip(step, -1.0, 1.0)
+        if np.all(np.abs(step) <= 1e-15 * np.maximum(1.0, np.abs(lr))):
+            break
+    f, x = residual(lr)
+    scale = np.abs(generated.rhs_rx(np.exp(lr), 0 * lr, **c)["dx"]) + np.abs(c["A0"]) + 1e-300
+    if not np.all(np.abs(f) <= 1e-10 * np.maximum(scale, 1.0)):
+        raise RuntimeError("exact steady state: Newton did not converge at some parameter points")
+    return np.exp(lr), x
+
+
+def steady_state(eps_n, eps_t, q, *, method="linear", coefficients="derived", one_minus_eps_t=None):
+    """r_inf, x_inf and <cos^2 theta>_inf, vectorised over broadcast grids.
+
+    method="linear": the paper's route, eqs. (93)-(96). method="exact": the physical fixed point
+    of the full eqs. (88) = (92) = 0 (the root continuous with r = 1, x = 0 at eps_n = 1,
+    eps_t = -1), found by Newton from the linear root.  eps_t = 1: r = inf, x = 0, cos2 = 1/3.
+    """
+    _choice("method", method, _METHODS)
+    c = coefficient_values(eps_n, eps_t, q, coefficients=coefficients, one_minus_eps_t=one_minus_eps_t)
+    shape = c["A"].shape
+    smooth = _smooth_mask(eps_t, one_minus_eps_t, shape)
+    r = np.full(shape, np.inf)
+    x = np.zeros(shape)
+    rough = ~smooth
+    if np.any(rough):
+        cr = {k: v[rough] for k, v in c.items()}
+        rr = generated.r_inf_linear(cr["A"], cr["B"], cr["C"])["r"]
+        xx = generated.x_inf_linear(rr, **cr)["x"]
+        if method == "exact":
+            rr, xx = _exact_fixed_point(cr, rr)
+        r[rough], x[rough] = rr, xx
+    cos2 = generated.cos2_of_x(x)["cos2"] * np.ones(shape)
+    return SteadyState(r=r[()], x=x[()], cos2=cos2[()])
+
+
+def smooth_limit(eps_n, *, method="linear"):
+    """K0 = lim_{eps_t -> 1} <cos^2 theta>_inf - 1/3: eq. (20), or that limit of the exact fixed point."""
+    _choice("method", method, _METHODS)
+    en = generated.check_parameters(eps_n, 0.0, 1.0)[0] * 2.0 - 1.0
+    fn = generated.smooth_limit_K0 if method == "linear" else generated.smooth_limit_K0_exact
+    return fn(en)["K0"] * np.ones_like(en)
+
+
+@dataclass(frozen=True)
+class Relaxation(_Result):
+    a0: np.ndarray
+    a1: np.ndarray
+    a2: np.ndarray
+    tau_rel: np.ndarray  # 2/sqrt(a1^2 - 4 a0 a2): the time in tanh(tau/tau_rel + phi) of eq. (98)
+    x_inf: np.ndarray  # stable root of a0 + a1 x + a2 x^2 = 0
+    r_inf: np.ndarray
+
+
+def relaxation(eps_n, eps_t, q, *, coefficients="derived", one_minus_eps_t=None):
+    """a0, a1, a2 of eq. (97a) at r = r_inf^(0), and the relaxation time of the solution eq. (98).
+
+    The printed (rel_time), (1/2) sqrt(a1^2 - 4 a0 a2), is a typo: eq. (98) solves eq. (97) with
+    tau_rel = 2/sqrt(a1^2 - 4 a0 a2) (reports/comparison.md, eq:98 and eq:rel_time).
+    """
+    c = coefficient_values(eps_n, eps_t, q, coefficients=coefficients, one_minus_eps_t=one_minus_eps_t)
+    if np.any(_smooth_mask(eps_t, one_minus_eps_t, c["A"].shape)):
+        raise ValueError("relaxation: eps_t = 1 (smooth spheres) has no steady state; use eps_t < 1")
+    r = generated.r_inf_linear(c["A"], c["B"], c["C"])["r"]
+    a = generated.riccati(r, **c)
+    sol = generated.riccati_solution(a["a0"], a["a1"], a["a2"])
+    return Relaxation(a0=a["a0"][()], a1=a["a1"][()], a2=a["a2"][()], tau_rel=sol["tau_rel"][()],
+                      x_inf=sol["x_inf"][()], r_inf=r[()])  # fmt: skip
+
+
+@dataclass(frozen=True)
+class Evolution(_Result):
+    tau: np.ndarray
+    T: np.ndarray  # T / T(0)
+    R: np.ndarray | None  # R / R(0); None for a spin-free start r0 = 0
+    R_over_T0: np.ndarray  # R / T(0)
+    r: np.ndarray
+    cos2: np.ndarray
+    x: np.ndarray
+    log_T: np.ndarray  # ln(T / T(0)), finite where T underflows
+    log_R_over_T0: np.ndarray
+    nfev: int  # right-hand-side evaluations of the solver
+    time_unit: str
+
+
+def _scalar(name, value):
+    arr = np.asarray(value, dtype=float)
+    if arr.ndim != 0:
+        raise ValueError(f"evolve takes a single parameter point: {name} must be a scalar")
+    return float(arr)
+
+
+def evolve(eps_n, eps_t, q, *, r0, cos2_0=1 / 3, tau, correlations=True, coefficients="derived",
+           one_minus_eps_t=None, rtol=1e-9, atol=1e-12, method="LSODA"):  # fmt: skip
+    """T/T(0), R/R(0), r and <cos^2 theta> at the requested tau, eqs. (12) and (14) (as (88), (92)).
+
+    Integrates y = (ln T/T(0), ln r, x) with scipy's solve_ivp, so nothing underflows.
+    correlations=False is the uncorrelated theory, b = x = 0 (Fig. 9).  r0 = 0 (omega = 0) starts
+    on the regular branch of eq. (92): x(0+) = -C0/(20 B), r ~ B tau; cos2_0 is then irrelevant.
+    """
+    c = coefficient_values(eps_n, eps_t, q, coefficients=coefficients, one_minus_eps_t=one_minus_eps_t)
+    c = {k: float(_scalar(k, v)) for k, v in c.items()}
+    r0 = _scalar("r0", r0)
+    if not np.isfinite(r0) or r0 < 0:
+        raise ValueError(f"r0 must be finite and >= 0; got {r0!r}")
+    cos2_0 = _scalar("cos2_0", cos2_0)
+    if not (0.0 <= cos2_0 <= 1.0):
+        raise ValueError(f"cos2_0 must lie in [0, 1]; got {cos2_0!r}")
+    taus = np.atleast_1d(np.asarray(tau, dtype=float))
+    if taus.ndim != 1 or not np.all(np.isfinite(taus)) or np.any(taus < 0):
+        raise ValueError("tau must be a finite, non-negative scalar or 1-d array")
+    order = np.argsort(taus)
+    if r0 == 0.0 and c["B"] == 0.0:
+        raise ValueError("r0 = 0 with eps_t = 1: smooth spheres never spin up (R stays 0)")
+
+    def rhs(_t, y):
+        r, x = np.exp(y[1]), (y[2] if correlations else 0.0)
+        lr = generated.log_rates(r, x, c["A"], c["B"], c["C"])
+        dx = generated.rhs_rx(r, x, **c)["dx"] if correlations else 0.0
+        return [lr["dlnT"], lr["dlnR"] - lr["dlnT"], dx]
+
+    if r0 == 0.0:  # regular start, eqs. (88), (92) as r -> 0
+        t_start = min(1e-10, 1e-3 * taus[taus > 0].min()) if np.any(taus > 0) else 1e-10
+        x_start = generated.x_regular_start(**c)["x"] if correlations else 0.0
+        y0 = [-c["A"] * t_start, np.log(c["B"] * t_start), float(x_start)]
+    else:
+        t_start = 0.0
+        y0 = [0.0, np.log(r0), (5.0 / 6.0) * (cos2_0 - 1.0 / 3.0) if correlations else 0.0]
+    t_end = max(taus.max(), t_start)
+    grid = np.clip(taus[order], t_start, None)
+    sol = solve_ivp(rhs, (t_start, t_end), y0, method=method, t_eval=grid, rtol=rtol, atol=atol)
+    if not sol.success:
+        raise RuntimeError(f"evolve: solve_ivp failed: {sol.message}")
+    y = np.empty((3, len(taus)))
+    y[:, order] = sol.y
+    log_T, log_r, x = y
+    if r0 == 0.0:
+        log_r = np.where(taus < t_start, -np.inf, log_r)
+    log_R0 = log_T + log_r
+    unit = "tau = omega_E t" if coefficients == "derived" else "tau' = (4/3) omega_E t (printed coefficients)"
+    with np.errstate(under="ignore"):
+        T, R_T0, r = np.exp(log_T), np.exp(log_R0), np.exp(log_r)
+    return Evolution(tau=taus, T=T, R=None if r0 == 0.0 else R_T0 / r0, R_over_T0=R_T0, r=r,
+                     cos2=generated.cos2_of_x(x)["cos2"], x=x, log_T=log_T, log_R_over_T0=log_R0,
+                     nfev=int(sol.nfev), time_unit=unit)  # fmt: skip
