@@ -42,6 +42,12 @@ class _Printer(NumPyPrinter):
     def __init__(self):
         super().__init__({"fully_qualified_modules": True, "inline": True})
 
+    def _print_Piecewise(self, expr):
+        (a, cond), (b, default) = expr.args  # two branches, the second unconditional
+        if len(expr.args) != 2 or default is not sp.true:
+            raise EmitError("only two-branch Piecewise expressions can be emitted")
+        return f"numpy.where({self._print(cond)}, {self._print(a)}, {self._print(b)})"
+
     def _print_Pow(self, expr, rational=False):
         base, e = expr.args
         if e == sp.Rational(1, 2) and isinstance(base, sp.Add) and len(base.args) == 2:
@@ -55,12 +61,17 @@ class _Printer(NumPyPrinter):
         return super()._print_Pow(expr, rational)
 
 
-def emit_function(name, args, outputs, doc):
+def emit_function(name, args, outputs, doc, prelude=None):
     """Source of one numpy function returning a dict {output name: array}.
 
-    args: sympy symbols in order; outputs: {key: expr}; every free symbol must be in args.
+    args: sympy symbols in order; outputs: {key: expr}; prelude: {symbol: expr in args} computed
+    first.  Every free symbol must be an argument or a prelude symbol.
     """
-    declared = set(args)
+    prelude = prelude or {}
+    for sym, expr in prelude.items():
+        if expr.free_symbols - set(args):
+            raise EmitError(f"{name}: prelude {sym} uses undeclared symbols")
+    declared = set(args) | set(prelude)
     for key, expr in outputs.items():
         extra = sorted(map(str, expr.free_symbols - declared))
         if extra:
@@ -70,6 +81,7 @@ def emit_function(name, args, outputs, doc):
                             order="canonical")  # fmt: skip
     pr = _Printer()
     lines = [f"def {name}({', '.join(map(str, args))}):", f'    """{doc}"""']
+    lines += [f"    {s} = {pr.doprint(e)}" for s, e in prelude.items()]
     lines += [f"    {t} = {pr.doprint(e)}" for t, e in temps]
     lines.append("    return {")
     lines += [f'        "{k}": {pr.doprint(e)},' for k, e in zip(keys, reduced)]
@@ -84,6 +96,28 @@ def _header():
     )
 
 
+Y = sp.Symbol("y", positive=True)  # eta_t / q, the paper's recurring ratio
+
+
+def horner_forms(coefficients):
+    """Rewrite each coefficient as content x Horner polynomial in (eta_t, y = eta_t/q, eta_n).
+
+    Fewer array operations than the factored forms (see reports/bench.md); each rewrite is checked
+    to equal the derived expression exactly.
+    """
+    out = {}
+    for k, expr in coefficients.items():
+        num, den = sp.fraction(sp.cancel(expr.subs(q, eta_t / Y)))
+        if den.free_symbols:
+            raise EmitError(f"coefficient {k} is not polynomial in eta_n, eta_t, eta_t/q")
+        content, prim = sp.Poly(sp.expand(num), eta_t, Y, eta_n).primitive()
+        form = content / den * sp.horner(prim.as_expr(), eta_t, Y, eta_n)
+        if sp.simplify(form.subs(Y, eta_t / q) - expr) != 0:
+            raise EmitError(f"Horner form of {k} differs from the derivation")
+        out[k] = form
+    return out
+
+
 def _coeff_args():
     return [rel.COEFF_SYMBOLS[k] for k in COEFFICIENT_NAMES]
 
@@ -95,8 +129,9 @@ def formulas_source():
     r, x = rel.r, rel.x
     riccati = rel.riccati()
     parts = [
-        emit_function("coefficients_eta", [eta_n, eta_t, q], coeffs,
-                      "Derived A, B, C, A0, B0, C0, A1, B1 (eqs. 13, 15-18) in tau = omega_E t."),
+        emit_function("coefficients_eta", [eta_n, eta_t, q], horner_forms(coeffs),
+                      "Derived A, B, C, A0, B0, C0, A1, B1 (eqs. 13, 15-18) in tau = omega_E t.",
+                      prelude={Y: eta_t / q}),
         emit_function("log_rates", [r, x, *cs[:3]],
                       {"dlnT": rel.LOG_RATE_T, "dlnR": rel.LOG_RATE_R},
                       "(1/T) dT/dtau and (1/R) dR/dtau, eq. (12), with r = R/T and x of eq. (89)."),

@@ -121,9 +121,15 @@ def b_rate():
 
 
 def r_inf_stable():
-    """Eq. (93) without cancellation or overflow: with u = (A - C)/(2B),
-    u + sqrt(1 + u^2) = exp(asinh(u)), accurate for either sign of A - C and any size of u."""
-    return sp.exp(sp.asinh((A - C) / (2 * B)))
+    """Eq. (93) without cancellation: with u = (A - C)/(2B) and s = |u| + sqrt(1 + u^2) >= 1,
+    r = s for u >= 0 and r = 1/s for u < 0 (the roots of B r^2 - (A - C) r - B multiply to -1)."""
+    u = (A - C) / (2 * B)
+    s = sp.Abs(u) + sp.sqrt(1 + u**2)
+    up, un = sp.Symbol("u", positive=True), sp.Symbol("u", negative=True)
+    for branch, uu in ((s, up), (1 / s, un)):
+        root = uu + sp.sqrt(1 + uu**2)
+        assert sp.simplify(branch.subs({A: C + 2 * B * uu}) - root) == 0
+    return sp.Piecewise((s, u >= 0), (1 / s, True))
 
 
 def riccati_stable():

@@ -28,9 +28,18 @@ def _choice(name, value, allowed):
 
 def coefficient_values(eps_n, eps_t, q, *, coefficients="derived", one_minus_eps_t=None):
     """A..B1 from generated/ (derived, eqs. 13, 15-18) or as printed (coefficients='paper')."""
+    return _coefficients_and_smooth(eps_n, eps_t, q, coefficients, one_minus_eps_t)[0]
+
+
+def _coefficients_and_smooth(eps_n, eps_t, q, coefficients, one_minus_eps_t):
+    """(A..B1 broadcast to the input shape, mask of eps_t = 1 exactly), validating once."""
     _choice("coefficients", coefficients, _SOURCES)
-    fn = generated.coefficients if coefficients == "derived" else generated.paper_coefficients
-    return fn(eps_n, eps_t, q, one_minus_eps_t=one_minus_eps_t)
+    eta_n, eta_t, qq = generated.check_parameters(eps_n, eps_t, q, one_minus_eps_t)
+    fn = generated.coefficients_eta if coefficients == "derived" else generated.paper_coefficients_eta
+    c = fn(eta_n, eta_t, qq)
+    c = {k: (v if np.shape(v) == eta_n.shape else np.broadcast_to(v, eta_n.shape).copy())
+         for k, v in c.items()}  # fmt: skip
+    return c, eta_t == 0.0
 
 
 class _Result:
@@ -48,11 +57,6 @@ class SteadyState(_Result):
     r: np.ndarray  # R/T
     x: np.ndarray  # b T R/(q m^2 a^2), eq. (89)
     cos2: np.ndarray  # <cos^2 theta>_inf
-
-
-def _smooth_mask(eps_t, one_minus_eps_t, shape):
-    d = 1.0 - np.asarray(eps_t, float) if one_minus_eps_t is None else np.asarray(one_minus_eps_t, float)
-    return np.broadcast_to(d == 0.0, shape)
 
 
 def _exact_fixed_point(c, r0, iterations=60):
@@ -91,21 +95,24 @@ def steady_state(eps_n, eps_t, q, *, method="linear", coefficients="derived", on
     eps_t = -1), found by Newton from the linear root.  eps_t = 1: r = inf, x = 0, cos2 = 1/3.
     """
     _choice("method", method, _METHODS)
-    c = coefficient_values(eps_n, eps_t, q, coefficients=coefficients, one_minus_eps_t=one_minus_eps_t)
-    shape = c["A"].shape
-    smooth = _smooth_mask(eps_t, one_minus_eps_t, shape)
-    r = np.full(shape, np.inf)
-    x = np.zeros(shape)
-    rough = ~smooth
-    if np.any(rough):
-        cr = {k: v[rough] for k, v in c.items()}
+    c, smooth = _coefficients_and_smooth(eps_n, eps_t, q, coefficients, one_minus_eps_t)
+    shape = smooth.shape
+
+    def solve(cr):
         rr = generated.r_inf_linear(cr["A"], cr["B"], cr["C"])["r"]
-        xx = generated.x_inf_linear(rr, **cr)["x"]
         if method == "exact":
-            rr, xx = _exact_fixed_point(cr, rr)
-        r[rough], x[rough] = rr, xx
-    cos2 = generated.cos2_of_x(x)["cos2"] * np.ones(shape)
-    return SteadyState(r=r[()], x=x[()], cos2=cos2[()])
+            return _exact_fixed_point(cr, rr)
+        return rr, generated.x_inf_linear(rr, **cr)["x"]
+
+    if not np.any(smooth):
+        r, x = solve(c)
+    else:
+        r, x = np.full(shape, np.inf), np.zeros(shape)
+        rough = ~smooth
+        if np.any(rough):
+            r[rough], x[rough] = solve({k: v[rough] for k, v in c.items()})
+    cos2 = generated.cos2_of_x(x)["cos2"]
+    return SteadyState(r=np.asarray(r)[()], x=np.asarray(x)[()], cos2=np.asarray(cos2)[()])
 
 
 def smooth_limit(eps_n, *, method="linear"):
@@ -132,8 +139,8 @@ def relaxation(eps_n, eps_t, q, *, coefficients="derived", one_minus_eps_t=None)
     The printed (rel_time), (1/2) sqrt(a1^2 - 4 a0 a2), is a typo: eq. (98) solves eq. (97) with
     tau_rel = 2/sqrt(a1^2 - 4 a0 a2) (reports/comparison.md, eq:98 and eq:rel_time).
     """
-    c = coefficient_values(eps_n, eps_t, q, coefficients=coefficients, one_minus_eps_t=one_minus_eps_t)
-    if np.any(_smooth_mask(eps_t, one_minus_eps_t, c["A"].shape)):
+    c, smooth = _coefficients_and_smooth(eps_n, eps_t, q, coefficients, one_minus_eps_t)
+    if np.any(smooth):
         raise ValueError("relaxation: eps_t = 1 (smooth spheres) has no steady state; use eps_t < 1")
     r = generated.r_inf_linear(c["A"], c["B"], c["C"])["r"]
     a = generated.riccati(r, **c)
