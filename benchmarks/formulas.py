@@ -62,13 +62,21 @@ def run(n=10**6, seed=0):
 
 
 def markdown(n, rows):
-    out = [f"## Formula backends ({n:.0e} grid points, best of repeated runs, one process)", "",
-           "| function | generated API | generated core | hand-written numpy (printed) | lambdify (unsimplified) |"
-           " API / hand | core / hand | lambdify / API |",
-           "|---|---|---|---|---|---|---|---|"]  # fmt: skip
+    out = [
+        f"## Formula backends ({n:.0e} grid points, best of repeated runs, one process)",
+        "",
+        "| function | generated API | generated core | hand-written numpy (printed) "
+        "| lambdify (unsimplified) | API / hand | core / hand | lambdify / API |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
     for name, t_gen, t_core, t_hand, t_lamb in rows:
-        out.append(f"| {name} | {t_gen * 1e3:.1f} ms | {t_core * 1e3:.1f} ms | {t_hand * 1e3:.1f} ms | "
-                   f"{t_lamb * 1e3:.1f} ms | {t_gen / t_hand:.2f} | {t_core / t_hand:.2f} | {t_lamb / t_gen:.1f} |")
-    out += ["", "'generated API' validates inputs (finite, in range, broadcast) and handles eps_t = 1;"
-            " 'generated core' is the bare emitted function chain."]  # fmt: skip
+        out.append(
+            f"| {name} | {t_gen * 1e3:.1f} ms | {t_core * 1e3:.1f} ms | {t_hand * 1e3:.1f} ms | "
+            f"{t_lamb * 1e3:.1f} ms | {t_gen / t_hand:.2f} | {t_core / t_hand:.2f} | {t_lamb / t_gen:.1f} |"
+        )
+    out += [
+        "",
+        "'generated API' validates inputs (finite, in range, broadcast) and handles eps_t = 1;"
+        " 'generated core' is the bare emitted function chain.",
+    ]
     return "\n".join(out) + "\n"

@@ -15,15 +15,22 @@ def printed_coefficients(eps_n, eps_t, q):
         "A": en * (1 - en) + et * (1 - et),
         "B": e2 / q,
         "C": y * (1 - y),
-        "A0": 16 / 3 * e2 * y * (2 * y - 1) - 2 / 3 * e2 / q * (8 * y - 3) + y * (y - 1) / 3
+        "A0": 16 / 3 * e2 * y * (2 * y - 1)
+        - 2 / 3 * e2 / q * (8 * y - 3)
+        + y * (y - 1) / 3
         + 8 / 3 * y * (y - 1) * en * (en - 1),
         "B0": e2 / q * (16 * y * (y - 1) + 5) / 3,
         "C0": 2 / 3 * e2 / q * (8 * et * (et - 1) + 4 * en * (en - 1) + 3),
-        "A1": -8 * e2 * y * (2 * y - 1) + e2 / q * (24 * y - 37) / 3 - 5 / 6 * y * (9 * y - 29)
-        - 4 * en * en * y * (y - 1) + 4 / 3 * en * y * (3 * y - 14) - 12 * et * en
-        + 22 * (et + en) - 6 * (e2 + en * en),
+        "A1": -8 * e2 * y * (2 * y - 1)
+        + e2 / q * (24 * y - 37) / 3
+        - 5 / 6 * y * (9 * y - 29)
+        - 4 * en * en * y * (y - 1)
+        + 4 / 3 * en * y * (3 * y - 14)
+        - 12 * et * en
+        + 22 * (et + en)
+        - 6 * (e2 + en * en),
         "B1": -2 / 3 * e2 / q * (8 * y * (y - 1) + 1),
-    }  # fmt: skip
+    }
 
 
 def printed_steady_state(eps_n, eps_t, q):

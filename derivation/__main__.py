@@ -15,8 +15,9 @@ ROOT = Path(__file__).resolve().parent.parent
 
 
 def main(argv=None):
-    p = argparse.ArgumentParser(prog="python -m derivation", description=__doc__,
-                                formatter_class=argparse.RawDescriptionHelpFormatter)  # fmt: skip
+    p = argparse.ArgumentParser(
+        prog="python -m derivation", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
     p.add_argument("command", nargs="?", default="emit", choices=["emit", "compare", "check", "all"])
     p.add_argument("--out", type=Path, default=None, help="output folder (default generated/ or reports/)")
     args = p.parse_args(argv)
@@ -33,16 +34,22 @@ def main(argv=None):
         out = args.out if args.out and args.command == "compare" else ROOT / "reports"
         rep = report.write(out)
         bad = [r["id"] for r in rep["rows"] if not r["match"]]
-        print(f"wrote comparison.md/.json to {out}: {len(rep['rows'])} rows, differ: {', '.join(bad)}"
-              f" ({time.perf_counter() - t0:.1f} s)", file=sys.stderr)  # fmt: skip
+        print(
+            f"wrote comparison.md/.json to {out}: {len(rep['rows'])} rows, differ: {', '.join(bad)}"
+            f" ({time.perf_counter() - t0:.1f} s)",
+            file=sys.stderr,
+        )
     if args.command == "check":
         from . import emit
 
         out = args.out or ROOT / "generated"
         bad = emit.stale(out)
         if bad:
-            print(f"generated/ is stale: {', '.join(bad)} differ from a fresh regeneration; "
-                  "run `make regenerate` and commit generated/", file=sys.stderr)  # fmt: skip
+            print(
+                f"generated/ is stale: {', '.join(bad)} differ from a fresh regeneration; "
+                "run `make regenerate` and commit generated/",
+                file=sys.stderr,
+            )
             return 1
         print(f"generated/ is up to date ({time.perf_counter() - t0:.1f} s)", file=sys.stderr)
     return 0

@@ -1,12 +1,12 @@
 """The appendix averages, eqs. (43)-(85) and Sec. A.2, recomputed from their definitions (34), (36), (37)."""
 
-from functools import lru_cache
+from functools import cache
 
 from .moments import collision_average
 from .observables import OBSERVABLES, TABLE
 
 
-@lru_cache(maxsize=None)
+@cache
 def average(name, kind):
     """<F>^(kind) for a named observable F (eqs. 34, 36, 37)."""
     return collision_average(OBSERVABLES[name], kind)

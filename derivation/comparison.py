@@ -53,8 +53,13 @@ def _mc_verdict(mc, err, derived, printed):
     zd, zp = (mc - derived) / err, (mc - printed) / err
     ok_d, ok_p = abs(zd) < Z_PASS, abs(zp) < Z_PASS
     supports = {(True, True): "both", (True, False): "derived", (False, True): "paper"}
-    return {"mc": mc, "stderr": err, "z_derived": zd, "z_paper": zp,
-            "supports": supports.get((ok_d, ok_p), "neither")}  # fmt: skip
+    return {
+        "mc": mc,
+        "stderr": err,
+        "z_derived": zd,
+        "z_paper": zp,
+        "supports": supports.get((ok_d, ok_p), "neither"),
+    }
 
 
 def average_rows(seed=11, samples=2_000_000):
@@ -77,13 +82,24 @@ def average_rows(seed=11, samples=2_000_000):
         if diff != 0:
             note += f"; printed value is {sp.simplify(p / d)} x the derived one: typo."
             if rid == "sec:A.2":
-                note += (" Not carried: eq. (12)'s factor (1 - x/2) needs the derived value; the"
-                         " printed one would give (1 - x).")  # fmt: skip
+                note += (
+                    " Not carried: eq. (12)'s factor (1 - x/2) needs the derived value; the"
+                    " printed one would give (1 - x)."
+                )
         check = _mc_verdict(*mc[rid], float(d.subs(at)), float(p.subs(at)))
         check.update(MC_POINT)
-        rows.append({"id": rid, "kind": "average", "paper": _s(p), "derived": _s(d),
-                     "match": diff == 0, "difference": _s(diff), "note": note,
-                     "monte_carlo": check})  # fmt: skip
+        rows.append(
+            {
+                "id": rid,
+                "kind": "average",
+                "paper": _s(p),
+                "derived": _s(d),
+                "match": diff == 0,
+                "difference": _s(diff),
+                "note": note,
+                "monte_carlo": check,
+            }
+        )
     return rows
 
 
@@ -122,14 +138,29 @@ def _expansion_rows(seed=12, samples=2_000_000):
         if rid.endswith("even"):
             note += " Claim in the text: same form as the order-0 expansion."
         if diff != 0:
-            note += (" Exactly explained by a sign typo in the coefficient of"
-                     " <[(nxv).w][(nxW).V]>^odd: printed 8 eta_t^2/q, derived -8 eta_t^2/q."
-                     " Carried into A1 (see coef:A1).") if rid == "eq:42" else ""  # fmt: skip
+            note += (
+                (
+                    " Exactly explained by a sign typo in the coefficient of"
+                    " <[(nxv).w][(nxW).V]>^odd: printed 8 eta_t^2/q, derived -8 eta_t^2/q."
+                    " Carried into A1 (see coef:A1)."
+                )
+                if rid == "eq:42"
+                else ""
+            )
         check = _mc_verdict(*mc[rid], float(lhs.subs(sub)), float(rhs.subs(sub)))
         check.update(pt)
-        rows.append({"id": rid, "kind": "intermediate", "paper": _s(rhs), "derived": _s(lhs),
-                     "match": diff == 0, "difference": _s(diff), "note": note,
-                     "monte_carlo": check})  # fmt: skip
+        rows.append(
+            {
+                "id": rid,
+                "kind": "intermediate",
+                "paper": _s(rhs),
+                "derived": _s(lhs),
+                "match": diff == 0,
+                "difference": _s(diff),
+                "note": note,
+                "monte_carlo": check,
+            }
+        )
     return rows
 
 
@@ -142,9 +173,12 @@ def _pointwise(derived, printed, numeric, seed=13, size=1000):
     pair = tuple(rng.normal(size=(size, 3)) for _ in range(4))
     ref = numeric(pair)
     scale = np.max(np.abs(ref))
-    return {"states": size, **pt,
-            "max_rel_dev_derived": float(np.max(np.abs(fd(*pair) - ref)) / scale),
-            "max_rel_dev_paper": float(np.max(np.abs(fp(*pair) - ref)) / scale)}  # fmt: skip
+    return {
+        "states": size,
+        **pt,
+        "max_rel_dev_derived": float(np.max(np.abs(fd(*pair) - ref)) / scale),
+        "max_rel_dev_paper": float(np.max(np.abs(fp(*pair) - ref)) / scale),
+    }
 
 
 def _identity_rows():
@@ -173,11 +207,22 @@ def _identity_rows():
             generic_diff = sp.expand(_eq38_generic() - paper.EQ38)
             note += f" Also holds for a generic delta vector: {generic_diff == 0}."
         if rid == "eq:87" and diff != 0:
-            note += (" Sign typo: the printed (eta_t/q + 1) and (2 eta_t/q + 1) should be"
-                     " (eta_t/q - 1) and (2 eta_t/q - 1). Not carried: eq. (13)'s C agrees.")
-        rows.append({"id": rid, "kind": "intermediate", "paper": _s(p), "derived": _s(d),
-                     "match": diff == 0, "difference": _s(diff), "note": note,
-                     "numeric_check": _pointwise(d, p, numeric)})  # fmt: skip
+            note += (
+                " Sign typo: the printed (eta_t/q + 1) and (2 eta_t/q + 1) should be"
+                " (eta_t/q - 1) and (2 eta_t/q - 1). Not carried: eq. (13)'s C agrees."
+            )
+        rows.append(
+            {
+                "id": rid,
+                "kind": "intermediate",
+                "paper": _s(p),
+                "derived": _s(d),
+                "match": diff == 0,
+                "difference": _s(diff),
+                "note": note,
+                "numeric_check": _pointwise(d, p, numeric),
+            }
+        )
     return rows
 
 
@@ -204,17 +249,30 @@ def coefficient_rows():
         unit = sp.factor(sp.simplify(sp.Rational(3, 4) * d - p))
         note = "Derived in the stated unit tau = omega_E t. "
         if unit == 0:
-            note += ("Derived = (4/3) x printed exactly: a time-unit convention. The printed"
-                     " coefficients use tau' = (4/3) omega_E t; in that unit they agree.")
+            note += (
+                "Derived = (4/3) x printed exactly: a time-unit convention. The printed"
+                " coefficients use tau' = (4/3) omega_E t; in that unit they agree."
+            )
             cause = "convention"
         else:
-            note += (f"Beyond the 4/3 time unit, (3/4) derived - printed = {_s(unit)}: carried"
-                     " from the sign typo in eq. (42). In the paper's unit the term"
-                     " (1/3)(eta_t^2/q)(24 eta_t/q - 37) should read (1/3)(eta_t^2/q)(24 eta_t/q - 57).")
+            note += (
+                f"Beyond the 4/3 time unit, (3/4) derived - printed = {_s(unit)}: carried"
+                " from the sign typo in eq. (42). In the paper's unit the term"
+                " (1/3)(eta_t^2/q)(24 eta_t/q - 37) should read (1/3)(eta_t^2/q)(24 eta_t/q - 57)."
+            )
             cause = "carried"
-        rows.append({"id": f"coef:{k}", "kind": "coefficient", "paper": _s(p), "derived": _s(d),
-                     "match": diff == 0, "difference": _s(diff), "note": note, "cause": cause,
-                     "match_in_paper_unit": unit == 0,
-                     "derived_in_paper_unit": _s(sp.factor(sp.Rational(3, 4) * d))})  # fmt: skip
+        rows.append(
+            {
+                "id": f"coef:{k}",
+                "kind": "coefficient",
+                "paper": _s(p),
+                "derived": _s(d),
+                "match": diff == 0,
+                "difference": _s(diff),
+                "note": note,
+                "cause": cause,
+                "match_in_paper_unit": unit == 0,
+                "derived_in_paper_unit": _s(sp.factor(sp.Rational(3, 4) * d)),
+            }
+        )
     return rows
-

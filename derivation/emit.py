@@ -77,8 +77,7 @@ def emit_function(name, args, outputs, doc, prelude=None):
         if extra:
             raise EmitError(f"{name}: output {key!r} has undeclared free symbols {extra}")
     keys = list(outputs)
-    temps, reduced = sp.cse([outputs[k] for k in keys], symbols=sp.numbered_symbols("_t"),
-                            order="canonical")  # fmt: skip
+    temps, reduced = sp.cse([outputs[k] for k in keys], symbols=sp.numbered_symbols("_t"), order="canonical")
     pr = _Printer()
     lines = [f"def {name}({', '.join(map(str, args))}):", f'    """{doc}"""']
     lines += [f"    {s} = {pr.doprint(e)}" for s, e in prelude.items()]
@@ -129,36 +128,84 @@ def formulas_source():
     r, x = rel.r, rel.x
     riccati = rel.riccati()
     parts = [
-        emit_function("coefficients_eta", [eta_n, eta_t, q], horner_forms(coeffs),
-                      "Derived A, B, C, A0, B0, C0, A1, B1 (eqs. 13, 15-18) in tau = omega_E t.",
-                      prelude={Y: eta_t / q}),
-        emit_function("log_rates", [r, x, *cs[:3]],
-                      {"dlnT": rel.LOG_RATE_T, "dlnR": rel.LOG_RATE_R},
-                      "(1/T) dT/dtau and (1/R) dR/dtau, eq. (12), with r = R/T and x of eq. (89)."),
-        emit_function("rhs_rx", [r, x, *cs], {"dr": rel.r_rate(), "dx": rel.x_rate()},
-                      "dr/dtau and dx/dtau, eqs. (88) and (92)."),
-        emit_function("rhs_TRb", [T, R, b, q, m, a, *cs],
-                      {"dT": T * rel.LOG_RATE_T.subs({r: R / T, x: b * T * R / (q * m**2 * a**2)}),
-                       "dR": R * rel.LOG_RATE_R.subs({r: R / T, x: b * T * R / (q * m**2 * a**2)}),
-                       "db": rel.b_rate()},
-                      "dT/dtau, dR/dtau and db/dtau, eqs. (12) and (14)."),
-        emit_function("r_inf_linear", cs[:3], {"r": rel.r_inf_stable()},
-                      "r_inf^(0), eq. (93), in a form free of cancellation (hypot, both signs of A - C)."),
-        emit_function("x_inf_linear", [r, *cs], {"x": rel.x_inf_on_root()},
-                      "x_inf^(0) at r = r_inf^(0), eqs. (94)-(95); valid only on that root."),
-        emit_function("cos2_of_x", [x], {"cos2": rel.cos2_of_x()},
-                      "<cos^2 theta> = 1/3 + (6/5) x, eqs. (11), (89), (96)."),
-        emit_function("riccati", [r, *cs], riccati,
-                      "a0, a1, a2 of dx/dtau = -a0 - a1 x - a2 x^2 at fixed r, eqs. (97), (97a)."),
-        emit_function("riccati_solution", [rel.a0, rel.a1, rel.a2], rel.riccati_stable(),
-                      "tau_rel = 2/D and x_inf = -2 a0/(a1 + D), D = sqrt(a1^2 - 4 a0 a2): the"
-                      " solution (98) of eq. (97); the printed (rel_time) D/2 is a typo."),
-        emit_function("x_regular_start", cs, {"x": rel.x_regular_start()},
-                      "x(0+) for a spin-free start r(0) = 0: the regular solution of eq. (92)."),
-        emit_function("smooth_limit_K0", [eps_n], {"K0": rel.smooth_limit_K0()},
-                      "K0 = lim_{eps_t->1} <cos^2>_inf - 1/3 of the linear theory, eq. (20)."),
-        emit_function("smooth_limit_K0_exact", [eps_n], {"K0": rel.smooth_limit_exact()},
-                      "The same limit of the exact fixed point of eqs. (88) = (92) = 0."),
+        emit_function(
+            "coefficients_eta",
+            [eta_n, eta_t, q],
+            horner_forms(coeffs),
+            "Derived A, B, C, A0, B0, C0, A1, B1 (eqs. 13, 15-18) in tau = omega_E t.",
+            prelude={Y: eta_t / q},
+        ),
+        emit_function(
+            "log_rates",
+            [r, x, *cs[:3]],
+            {"dlnT": rel.LOG_RATE_T, "dlnR": rel.LOG_RATE_R},
+            "(1/T) dT/dtau and (1/R) dR/dtau, eq. (12), with r = R/T and x of eq. (89).",
+        ),
+        emit_function(
+            "rhs_rx",
+            [r, x, *cs],
+            {"dr": rel.r_rate(), "dx": rel.x_rate()},
+            "dr/dtau and dx/dtau, eqs. (88) and (92).",
+        ),
+        emit_function(
+            "rhs_TRb",
+            [T, R, b, q, m, a, *cs],
+            {
+                "dT": T * rel.LOG_RATE_T.subs({r: R / T, x: b * T * R / (q * m**2 * a**2)}),
+                "dR": R * rel.LOG_RATE_R.subs({r: R / T, x: b * T * R / (q * m**2 * a**2)}),
+                "db": rel.b_rate(),
+            },
+            "dT/dtau, dR/dtau and db/dtau, eqs. (12) and (14).",
+        ),
+        emit_function(
+            "r_inf_linear",
+            cs[:3],
+            {"r": rel.r_inf_stable()},
+            "r_inf^(0), eq. (93), in a form free of cancellation (hypot, both signs of A - C).",
+        ),
+        emit_function(
+            "x_inf_linear",
+            [r, *cs],
+            {"x": rel.x_inf_on_root()},
+            "x_inf^(0) at r = r_inf^(0), eqs. (94)-(95); valid only on that root.",
+        ),
+        emit_function(
+            "cos2_of_x",
+            [x],
+            {"cos2": rel.cos2_of_x()},
+            "<cos^2 theta> = 1/3 + (6/5) x, eqs. (11), (89), (96).",
+        ),
+        emit_function(
+            "riccati",
+            [r, *cs],
+            riccati,
+            "a0, a1, a2 of dx/dtau = -a0 - a1 x - a2 x^2 at fixed r, eqs. (97), (97a).",
+        ),
+        emit_function(
+            "riccati_solution",
+            [rel.a0, rel.a1, rel.a2],
+            rel.riccati_stable(),
+            "tau_rel = 2/D and x_inf = -2 a0/(a1 + D), D = sqrt(a1^2 - 4 a0 a2): the"
+            " solution (98) of eq. (97); the printed (rel_time) D/2 is a typo.",
+        ),
+        emit_function(
+            "x_regular_start",
+            cs,
+            {"x": rel.x_regular_start()},
+            "x(0+) for a spin-free start r(0) = 0: the regular solution of eq. (92).",
+        ),
+        emit_function(
+            "smooth_limit_K0",
+            [eps_n],
+            {"K0": rel.smooth_limit_K0()},
+            "K0 = lim_{eps_t->1} <cos^2>_inf - 1/3 of the linear theory, eq. (20).",
+        ),
+        emit_function(
+            "smooth_limit_K0_exact",
+            [eps_n],
+            {"K0": rel.smooth_limit_exact()},
+            "The same limit of the exact fixed point of eqs. (88) = (92) = 0.",
+        ),
     ]
     return _header() + "\nimport numpy\n\n\n" + "\n\n".join(parts)
 
@@ -167,8 +214,12 @@ def paper_source():
     """generated/paper_formulas.py: the printed coefficients, exactly as printed (for comparison)."""
     from . import paper
 
-    fn = emit_function("paper_coefficients_eta", [eta_n, eta_t, q], paper.COEFFICIENTS,
-                       "The printed A..B1, eqs. (13), (15)-(18), as printed (typos included).")
+    fn = emit_function(
+        "paper_coefficients_eta",
+        [eta_n, eta_t, q],
+        paper.COEFFICIENTS,
+        "The printed A..B1, eqs. (13), (15)-(18), as printed (typos included).",
+    )
     return _header() + "\n\n" + fn
 
 
@@ -204,5 +255,4 @@ def write(out_dir, files=None):
 def stale(out_dir):
     """Names of files in out_dir that differ from a fresh rendering (empty: up to date)."""
     out = Path(out_dir)
-    return [k for k, text in render().items()
-            if not (out / k).is_file() or (out / k).read_text() != text]  # fmt: skip
+    return [k for k, text in render().items() if not (out / k).is_file() or (out / k).read_text() != text]

@@ -8,15 +8,14 @@ omega_E = 16 (pi T/m)^(1/2) n a^2 g2(2a) = -2 nutilde, since nutilde = nu sqrt(T
 nu = -8 pi n a^2 g2(2a).
 """
 
-from functools import lru_cache
+from functools import cache
 
 import sympy as sp
 
 from .model import (
-    PRE,
     R,
-    T,
     Rtilde,
+    T,
     Ttilde,
     a,
     b,
@@ -42,7 +41,7 @@ COEFFICIENT_NAMES = ("A", "B", "C", "A0", "B0", "C0", "A1", "B1")
 PARAMETERS = (eta_n, eta_t, q)
 
 
-@lru_cache(maxsize=None)
+@cache
 def pair_rate(name):
     """(d/dtau) of T, R or <Delta> as (order-0 part, order-1 part per unit b)."""
     observable = {"T": pair_T, "R": pair_R, "Delta": pair_Delta}[name]
@@ -77,7 +76,7 @@ def _physical(expr):
     return sp.expand(expr.subs(PHYSICAL))
 
 
-@lru_cache(maxsize=None)
+@cache
 def rates_in_x():
     """dT/dtau, dR/dtau and d<Delta>/dtau in T, R and x = b Ttilde Rtilde (eq. 89)."""
     out = {}
@@ -100,7 +99,7 @@ def _laurent_in_r(expr):
     return {p - k: sp.factor(c / den_r_free) for (p,), c in poly.terms()}
 
 
-@lru_cache(maxsize=None)
+@cache
 def derive():
     """Derive the coefficients of eqs. (12) and (14) and test the printed forms.
 

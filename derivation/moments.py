@@ -8,7 +8,7 @@ Work is done monomial by monomial with closed-form moments: E[x^k] = s^(k/2) (k-
 components and the half-line moment for n.v = v_z, so no integral is ever evaluated.
 """
 
-from functools import lru_cache
+from functools import cache
 
 import sympy as sp
 
@@ -16,10 +16,10 @@ from .model import (
     COMPONENTS,
     VARIANCE,
     WEIGHTED,
-    V,
-    W,
     Rtilde,
     Ttilde,
+    V,
+    W,
     ansatz_weight,
     dot,
     nutilde,
@@ -40,7 +40,7 @@ def _double_factorial_odd(k):
     return sp.factorial2(k - 1) if k > 0 else sp.Integer(1)
 
 
-@lru_cache(maxsize=None)
+@cache
 def _gaussian_factor(k):
     """E[x^k] / var^(k/2) for x ~ N(0, var): (k-1)!! for even k, 0 for odd k."""
     if k % 2:
@@ -53,7 +53,7 @@ def gaussian_moment(k, var):
     return _gaussian_factor(k) * var ** sp.Rational(k, 2)
 
 
-@lru_cache(maxsize=None)
+@cache
 def _weighted_factor(k):
     """nu sqrt2 E[v_z^k v_z Theta(-v_z)] / (nutilde Ttilde^(k/2)), v_z ~ N(0, Ttilde) (eq. 34).
 
@@ -71,7 +71,7 @@ def weighted_moment(k):
     return nutilde * _weighted_factor(k) * Ttilde ** sp.Rational(k, 2)
 
 
-@lru_cache(maxsize=None)
+@cache
 def _monomial(exps, weighted):
     """(numeric factor, twice the Ttilde power, twice the Rtilde power) of one monomial."""
     factor, t2, r2 = sp.Integer(1), 0, 0
@@ -142,10 +142,15 @@ def odd_weight():
     )
 
 
-_WEIGHTS = {"0": lambda: sp.Integer(1), "first": first_order_weight, "even": even_weight, "odd": odd_weight}
+_WEIGHTS = {
+    "0": lambda: sp.Integer(1),
+    "first": first_order_weight,
+    "even": even_weight,
+    "odd": odd_weight,
+}
 
 
-@lru_cache(maxsize=None)
+@cache
 def weight(kind):
     """The polynomial weight of an average kind: '0' (eq. 34), 'first' (35), 'even' (36), 'odd' (37)."""
     if kind not in _WEIGHTS:
@@ -158,6 +163,6 @@ def collision_average(expr, kind="0"):
     return _average(expr, weight(kind), weighted=True)
 
 
-def gaussian_average(expr, weight_expr=sp.Integer(1)):
+def gaussian_average(expr, weight_expr=1):
     """Plain average of expr * weight_expr over the Gaussians of eq. (33) (no collision weight)."""
     return _average(expr, sp.expand(weight_expr), weighted=False)

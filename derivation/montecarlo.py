@@ -102,8 +102,10 @@ def rates(eps_n, eps_t, q, r, seed=1, samples=4_000_000, chunks=40):
         pair = sample_pairs(rng, samples // chunks, 1.0, r / q)
         ch = changes(*pair, eps_n, eps_t, q)
         wt = first_weight(*pair)
-        rows.append([0.5 * np.mean(ch[k]) for k in ("T", "R", "Delta")]
-                    + [0.5 * np.mean(wt * ch[k]) for k in ("T", "R", "Delta")])  # fmt: skip
+        rows.append(
+            [0.5 * np.mean(ch[k]) for k in ("T", "R", "Delta")]
+            + [0.5 * np.mean(wt * ch[k]) for k in ("T", "R", "Delta")]
+        )
     rows = np.asarray(rows)
     mean, err = rows.mean(axis=0), rows.std(axis=0, ddof=1) / np.sqrt(chunks)
     keys = list(RATE_QUANTITIES) + [f"d/db {k}" for k in RATE_QUANTITIES]

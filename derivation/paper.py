@@ -168,9 +168,7 @@ EQ92 = (
 EQ93 = (A - C) / (2 * B) + sp.sqrt(1 + (A - C) ** 2 / (4 * B**2))
 EQ94 = -(A0 + B0 * r + C0 / r) / (A1 + B1 * r - 40 * C + 40 * B / r)  # with r = r_inf^(0)
 EQ95 = (B * (r + 1 / r), A - C + 2 * B / r)  # lhs, rhs
-EQ96 = sp.Rational(1, 3) - sp.Rational(6, 5) * (A0 + B0 * r + C0 / r) / (
-    A1 + B1 * r + 40 * B / r - 40 * C
-)
+EQ96 = sp.Rational(1, 3) - sp.Rational(6, 5) * (A0 + B0 * r + C0 / r) / (A1 + B1 * r + 40 * B / r - 40 * C)
 EQ20 = -sp.Rational(3, 8) * (1 - eps_n) / (7 - eps_n)
 EQ97 = -a0 - a1 * x - a2 * x**2
 EQ97A = {
@@ -179,9 +177,7 @@ EQ97A = {
     "a2": (C - B * r) / 2,
 }
 _tanh_phi = a1 / sp.sqrt(a1**2 - 4 * a0 * a2)
-EQ98 = x_inf - x_inf / (1 - _tanh_phi) * (
-    1 - sp.tanh(tau / tau_rel + sp.atanh(_tanh_phi))
-)  # x(tau)
+EQ98 = x_inf - x_inf / (1 - _tanh_phi) * (1 - sp.tanh(tau / tau_rel + sp.atanh(_tanh_phi)))  # x(tau)
 REL_TIME = sp.sqrt(a1**2 - 4 * a0 * a2) / 2
 
 # ---- caption of Fig. 1 (eps_n = 0.9, q = 2/5) --------------------------------------------------

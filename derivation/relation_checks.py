@@ -14,15 +14,22 @@ _ON_ROOT = {rel.A: rel.C + Bp * (rel.r - 1 / rel.r)}  # r = r_inf^(0): B r^2 - (
 
 def _to_rel(expr):
     """Paper symbols -> relations symbols (same names, same assumptions)."""
-    names = {s.name: s for s in (*rel.COEFF_SYMBOLS.values(), rel.r, rel.x, rel.tau,
-                                  rel.a0, rel.a1, rel.a2)}  # fmt: skip
+    names = {s.name: s for s in (*rel.COEFF_SYMBOLS.values(), rel.r, rel.x, rel.tau, rel.a0, rel.a1, rel.a2)}
     return expr.subs({s: names[s.name] for s in expr.free_symbols if s.name in names})
 
 
 def _row(rid, printed, derived, diff, note, **extra):
     diff = sp.simplify(diff)
-    return {"id": rid, "kind": "relation", "paper": sp.sstr(printed), "derived": sp.sstr(derived),
-            "match": diff == 0, "difference": sp.sstr(diff), "note": note, **extra}  # fmt: skip
+    return {
+        "id": rid,
+        "kind": "relation",
+        "paper": sp.sstr(printed),
+        "derived": sp.sstr(derived),
+        "match": diff == 0,
+        "difference": sp.sstr(diff),
+        "note": note,
+        **extra,
+    }
 
 
 _D = sp.Symbol("D", positive=True)  # sqrt(a1^2 - 4 a0 a2)
@@ -48,60 +55,138 @@ def relation_rows():
     coeffs, form = derive()
     rows = []
     paper_cos2 = sp.Rational(1, 3) + b * 6 * Ttilde * Rtilde / 5
-    rows.append(_row("eq:11", paper_cos2, cos2_of_b(), cos2_of_b() - paper_cos2,
-                     "<cos^2 theta> = 1/3 + (6/5) b T R/(q m^2 a^2), Gaussian moments."))
+    rows.append(
+        _row(
+            "eq:11",
+            paper_cos2,
+            cos2_of_b(),
+            cos2_of_b() - paper_cos2,
+            "<cos^2 theta> = 1/3 + (6/5) b T R/(q m^2 a^2), Gaussian moments.",
+        )
+    )
     paper_delta = 30 * b * Ttilde**2 * Rtilde**2
-    rows.append(_row("eq:31", paper_delta, delta_of_b(), delta_of_b() - paper_delta,
-                     "<Delta> = 30 b Ttilde^2 Rtilde^2 under the ansatz (8); fixes the 20 and 40 of eq. (14)."))
-    for rid, keys in (("eq:12", [k for k in form if k.startswith(("dT", "dR", "same"))]),
-                      ("eq:14", [k for k in form if k.startswith(("b-eq", "<Delta>"))])):
+    rows.append(
+        _row(
+            "eq:31",
+            paper_delta,
+            delta_of_b(),
+            delta_of_b() - paper_delta,
+            "<Delta> = 30 b Ttilde^2 Rtilde^2 under the ansatz (8); fixes the 20 and 40 of eq. (14).",
+        )
+    )
+    for rid, keys in (
+        ("eq:12", [k for k in form if k.startswith(("dT", "dR", "same"))]),
+        ("eq:14", [k for k in form if k.startswith(("b-eq", "<Delta>"))]),
+    ):
         ok = all(form[k] for k in keys)
-        rows.append({"id": rid, "kind": "relation", "paper": "form of eq. " + rid[3:],
-                     "derived": "; ".join(f"{k}: {form[k]}" for k in keys), "match": ok,
-                     "difference": "0" if ok else "form differs", "note":
-                     "Computed directly from the collision rule to first order in b."})  # fmt: skip
+        rows.append(
+            {
+                "id": rid,
+                "kind": "relation",
+                "paper": "form of eq. " + rid[3:],
+                "derived": "; ".join(f"{k}: {form[k]}" for k in keys),
+                "match": ok,
+                "difference": "0" if ok else "form differs",
+                "note": "Computed directly from the collision rule to first order in b.",
+            }
+        )
     p88, d88 = _to_rel(paper.EQ88), rel.r_rate()
     rows.append(_row("eq:88", p88, d88, p88 - d88, "dr/dtau from eq. (12) with r = R/T."))
     p92, d92 = _to_rel(paper.EQ92), rel.x_rate()
-    rows.append(_row("eq:92", 20 * p92, 20 * d92, 20 * (p92 - d92),
-                     "20 dx/dtau from eqs. (12), (14) with x = b T R/(q m^2 a^2); keeps the x^2 term."))
+    rows.append(
+        _row(
+            "eq:92",
+            20 * p92,
+            20 * d92,
+            20 * (p92 - d92),
+            "20 dx/dtau from eqs. (12), (14) with x = b T R/(q m^2 a^2); keeps the x^2 term.",
+        )
+    )
     p93, d93 = _to_rel(paper.EQ93).subs(rel.B, Bp), rel.r_inf().subs(rel.B, Bp)
     rows.append(_row("eq:93", p93, d93, p93 - d93, "Positive root of dr/dtau = 0 at x = 0 (B > 0)."))
     lhs95, rhs95 = (_to_rel(e) for e in paper.EQ95)
-    rows.append(_row("eq:95", sp.Eq(lhs95, rhs95), "holds on B r^2 - (A - C) r - B = 0",
-                     (lhs95 - rhs95).subs(rel.B, Bp).subs(_ON_ROOT),
-                     "Identity on the root of eq. (93)."))
+    rows.append(
+        _row(
+            "eq:95",
+            sp.Eq(lhs95, rhs95),
+            "holds on B r^2 - (A - C) r - B = 0",
+            (lhs95 - rhs95).subs(rel.B, Bp).subs(_ON_ROOT),
+            "Identity on the root of eq. (93).",
+        )
+    )
     p94, d94 = _to_rel(paper.EQ94), rel.x_inf_linear()
-    rows.append(_row("eq:94", p94, d94, (p94 - d94).subs(rel.B, Bp).subs(_ON_ROOT),
-                     "x_inf^(0): eq. (92) = 0 without x^2, at r = r_inf^(0), using eq. (95)."))
+    rows.append(
+        _row(
+            "eq:94",
+            p94,
+            d94,
+            (p94 - d94).subs(rel.B, Bp).subs(_ON_ROOT),
+            "x_inf^(0): eq. (92) = 0 without x^2, at r = r_inf^(0), using eq. (95).",
+        )
+    )
     p96, d96 = _to_rel(paper.EQ96), rel.cos2_of_x().subs(rel.x, rel.x_inf_linear())
-    rows.append(_row("eq:96", p96, d96, (p96 - d96).subs(rel.B, Bp).subs(_ON_ROOT),
-                     "<cos^2>_inf = 1/3 + (6/5) x_inf^(0)."))
+    rows.append(
+        _row(
+            "eq:96",
+            p96,
+            d96,
+            (p96 - d96).subs(rel.B, Bp).subs(_ON_ROOT),
+            "<cos^2>_inf = 1/3 + (6/5) x_inf^(0).",
+        )
+    )
     d20 = rel.smooth_limit_K0()
     from_printed = rel.smooth_limit({k: v for k, v in paper.COEFFICIENTS.items()})
-    rows.append(_row("eq:20", paper.EQ20, d20, paper.EQ20 - d20,
-                     "lim eps_t -> 1 of eq. (96) with the derived coefficients; with the printed"
-                     f" coefficients the limit is {sp.sstr(from_printed)}. The A1 discrepancy is"
-                     " O(eta_t^2) and the 4/3 time unit cancels, so eq. (20) is unaffected."))
+    rows.append(
+        _row(
+            "eq:20",
+            paper.EQ20,
+            d20,
+            paper.EQ20 - d20,
+            "lim eps_t -> 1 of eq. (96) with the derived coefficients; with the printed"
+            f" coefficients the limit is {sp.sstr(from_printed)}. The A1 discrepancy is"
+            " O(eta_t^2) and the 4/3 time unit cancels, so eq. (20) is unaffected.",
+        )
+    )
     d97 = rel.riccati()
     p97 = {k: _to_rel(v) for k, v in paper.EQ97A.items()}
     diff97 = sum(abs(sp.simplify(p97[k] - d97[k])) for k in d97)
-    rows.append(_row("eq:97a", p97, d97, diff97, "Coefficients of dx/dtau = -a0 - a1 x - a2 x^2"
-                     " at r = r_inf, from eq. (92)."))
+    rows.append(
+        _row(
+            "eq:97a",
+            p97,
+            d97,
+            diff97,
+            "Coefficients of dx/dtau = -a0 - a1 x - a2 x^2 at r = r_inf, from eq. (92).",
+        )
+    )
     sol = rel.riccati_solution()
     printed_tau = _to_rel(paper.REL_TIME).subs(sp.sqrt(rel.a1**2 - 4 * rel.a0 * rel.a2), _D)
     res_printed = _riccati_residual(_to_rel(paper.EQ98), printed_tau)
     res_correct = _riccati_residual(_to_rel(paper.EQ98), 2 / _D)
-    rows.append(_row("eq:98", paper.EQ98, sol["x"], res_correct,
-                     "Residual of eq. (97) for the printed eq. (98), x(0) = 0. It vanishes when"
-                     " x_inf = (D - a1)/(2 a2) is the stable root of the quadratic (not the linear"
-                     " x_inf^(0)) and tau_rel = 2/D, D = sqrt(a1^2 - 4 a0 a2); with the printed"
-                     f" tau_rel = D/2 it is {sp.sstr(res_printed)} (t = tanh(tau/tau_rel + phi)). Real phi needs |a1| < D,"
-                     " i.e. a0 a2 < 0.", x_inf=sp.sstr(sol["x_inf"])))
-    rows.append(_row("eq:rel_time", paper.REL_TIME, sol["tau_rel"],
-                     _to_rel(paper.REL_TIME) - sol["tau_rel"],
-                     "Typo: the printed (1/2) sqrt(a1^2 - 4 a0 a2) is a rate/2, not a time. Eq. (98)"
-                     " decays as exp(-D tau), so tau_rel = 2/D (and 1/D is the e-folding time)."))
+    rows.append(
+        _row(
+            "eq:98",
+            paper.EQ98,
+            sol["x"],
+            res_correct,
+            "Residual of eq. (97) for the printed eq. (98), x(0) = 0. It vanishes when"
+            " x_inf = (D - a1)/(2 a2) is the stable root of the quadratic (not the linear"
+            " x_inf^(0)) and tau_rel = 2/D, D = sqrt(a1^2 - 4 a0 a2); with the printed"
+            f" tau_rel = D/2 it is {sp.sstr(res_printed)} (t = tanh(tau/tau_rel + phi))."
+            " Real phi needs |a1| < D, i.e. a0 a2 < 0; otherwise tanh becomes coth.",
+            x_inf=sp.sstr(sol["x_inf"]),
+        )
+    )
+    rows.append(
+        _row(
+            "eq:rel_time",
+            paper.REL_TIME,
+            sol["tau_rel"],
+            _to_rel(paper.REL_TIME) - sol["tau_rel"],
+            "Typo: the printed (1/2) sqrt(a1^2 - 4 a0 a2) is a rate/2, not a time. Eq. (98)"
+            " decays as exp(-D tau), so tau_rel = 2/D (and 1/D is the e-folding time).",
+        )
+    )
     rows.append(_claim_row(coeffs))
     return rows
 
@@ -119,19 +204,26 @@ def _claim_row(coeffs):
     printed_nonzero = [k for k in names if sp.simplify(paper.COEFFICIENTS[k].subs(eta_t, 0)) != 0]
     eps_grid = [sp.Rational(k, 100) for k in range(60, 100)]
     b1_min = min(float(b1.subs(eps_t, e)) for e in eps_grid)
-    scale = max(abs(float(coeffs[k].subs(eta_t, et_of).subs(point).subs(eps_t, e)))
-                for k in names for e in eps_grid)  # fmt: skip
+    scale = max(
+        abs(float(coeffs[k].subs(eta_t, et_of).subs(point).subs(eps_t, e))) for k in names for e in eps_grid
+    )
     ok_sign = abs(float(threshold) - 0.7) < 0.05
     ok_limit = tuple(nonzero) == fc["nonvanishing_at_smooth_limit"]
-    derived = (f"B1 < 0 for eps_t > {sp.sstr(threshold)} = {float(threshold):.4f} (min {b1_min:.2e},"
-               f" vs max |coefficient| {scale:.2f} on [0.6, 1)); nonzero at eps_t = 1: {nonzero}")
-    return {"id": "fig:consts", "kind": "claim",
-            "paper": "B1 slightly negative for eps_t >~ 0.7 (eps_n = 0.9, q = 2/5); all of A0..B1"
-                     " except A0 vanish as eps_t -> 1",
-            "derived": derived, "match": ok_sign and ok_limit,
-            "difference": f"sign change at {float(threshold):.4f}, not 0.7; non-vanishing: {nonzero}",
-            "note": "B1 = (4/3) x printed, so its sign change is the same for both: 'slightly"
-                    " negative' holds, the threshold ~0.59 is looser than '>~ 0.7'. The limit"
-                    f" claim names the wrong coefficient: A0 vanishes (derived and printed), A1 does"
-                    f" not (printed formulas: non-vanishing {printed_nonzero}). Likely typo A0 -> A1.",
-            "cause": "typo"}  # fmt: skip
+    derived = (
+        f"B1 < 0 for eps_t > {sp.sstr(threshold)} = {float(threshold):.4f} (min {b1_min:.2e},"
+        f" vs max |coefficient| {scale:.2f} on [0.6, 1)); nonzero at eps_t = 1: {nonzero}"
+    )
+    return {
+        "id": "fig:consts",
+        "kind": "claim",
+        "paper": "B1 slightly negative for eps_t >~ 0.7 (eps_n = 0.9, q = 2/5); all of A0..B1"
+        " except A0 vanish as eps_t -> 1",
+        "derived": derived,
+        "match": ok_sign and ok_limit,
+        "difference": f"sign change at {float(threshold):.4f}, not 0.7; non-vanishing: {nonzero}",
+        "note": "B1 = (4/3) x printed, so its sign change is the same for both: 'slightly"
+        " negative' holds, the threshold ~0.59 is looser than '>~ 0.7'. The limit"
+        f" claim names the wrong coefficient: A0 vanishes (derived and printed), A1 does"
+        f" not (printed formulas: non-vanishing {printed_nonzero}). Likely typo A0 -> A1.",
+        "cause": "typo",
+    }

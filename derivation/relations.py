@@ -6,7 +6,7 @@ Once derive() has shown that the derived rates take the forms (12) and (14) exac
 are derived in abstract coefficient symbols A..B1.
 """
 
-from functools import lru_cache
+from functools import cache
 
 import sympy as sp
 
@@ -86,7 +86,7 @@ def substitute(expr, coefficients):
     return expr.subs({COEFF_SYMBOLS[k]: v for k, v in coefficients.items()})
 
 
-@lru_cache(maxsize=None)
+@cache
 def smooth_limit_K0():
     """K0 = lim_{eps_t -> 1} <cos^2>_inf - 1/3 from eq. (96) with the derived coefficients, eq. (20)."""
     coeffs, _ = derive()
@@ -148,7 +148,7 @@ def x_regular_start():
     return sp.simplify(sol)
 
 
-@lru_cache(maxsize=None)
+@cache
 def smooth_limit_exact():
     """K0 of the full nonlinear fixed point, eqs. (88) = (92) = 0, as eps_t -> 1.
 

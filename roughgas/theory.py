@@ -37,8 +37,9 @@ def _coefficients_and_smooth(eps_n, eps_t, q, coefficients, one_minus_eps_t):
     eta_n, eta_t, qq = generated.check_parameters(eps_n, eps_t, q, one_minus_eps_t)
     fn = generated.coefficients_eta if coefficients == "derived" else generated.paper_coefficients_eta
     c = fn(eta_n, eta_t, qq)
-    c = {k: (v if np.shape(v) == eta_n.shape else np.broadcast_to(v, eta_n.shape).copy())
-         for k, v in c.items()}  # fmt: skip
+    c = {
+        k: (v if np.shape(v) == eta_n.shape else np.broadcast_to(v, eta_n.shape).copy()) for k, v in c.items()
+    }
     return c, eta_t == 0.0
 
 
@@ -145,8 +146,14 @@ def relaxation(eps_n, eps_t, q, *, coefficients="derived", one_minus_eps_t=None)
     r = generated.r_inf_linear(c["A"], c["B"], c["C"])["r"]
     a = generated.riccati(r, **c)
     sol = generated.riccati_solution(a["a0"], a["a1"], a["a2"])
-    return Relaxation(a0=a["a0"][()], a1=a["a1"][()], a2=a["a2"][()], tau_rel=sol["tau_rel"][()],
-                      x_inf=sol["x_inf"][()], r_inf=r[()])  # fmt: skip
+    return Relaxation(
+        a0=a["a0"][()],
+        a1=a["a1"][()],
+        a2=a["a2"][()],
+        tau_rel=sol["tau_rel"][()],
+        x_inf=sol["x_inf"][()],
+        r_inf=r[()],
+    )
 
 
 @dataclass(frozen=True)
@@ -171,8 +178,21 @@ def _scalar(name, value):
     return float(arr)
 
 
-def evolve(eps_n, eps_t, q, *, r0, cos2_0=1 / 3, tau, correlations=True, coefficients="derived",
-           one_minus_eps_t=None, rtol=1e-9, atol=1e-12, method="LSODA"):  # fmt: skip
+def evolve(
+    eps_n,
+    eps_t,
+    q,
+    *,
+    r0,
+    cos2_0=1 / 3,
+    tau,
+    correlations=True,
+    coefficients="derived",
+    one_minus_eps_t=None,
+    rtol=1e-9,
+    atol=1e-12,
+    method="LSODA",
+):
     """T/T(0), R/R(0), r and <cos^2 theta> at the requested tau, eqs. (12) and (14) (as (88), (92)).
 
     Integrates y = (ln T/T(0), ln r, x) with scipy's solve_ivp, so nothing underflows.
@@ -221,6 +241,16 @@ def evolve(eps_n, eps_t, q, *, r0, cos2_0=1 / 3, tau, correlations=True, coeffic
     unit = "tau = omega_E t" if coefficients == "derived" else "tau' = (4/3) omega_E t (printed coefficients)"
     with np.errstate(under="ignore"):
         T, R_T0, r = np.exp(log_T), np.exp(log_R0), np.exp(log_r)
-    return Evolution(tau=taus, T=T, R=None if r0 == 0.0 else R_T0 / r0, R_over_T0=R_T0, r=r,
-                     cos2=generated.cos2_of_x(x)["cos2"], x=x, log_T=log_T, log_R_over_T0=log_R0,
-                     nfev=int(sol.nfev), time_unit=unit)  # fmt: skip
+    return Evolution(
+        tau=taus,
+        T=T,
+        R=None if r0 == 0.0 else R_T0 / r0,
+        R_over_T0=R_T0,
+        r=r,
+        cos2=generated.cos2_of_x(x)["cos2"],
+        x=x,
+        log_T=log_T,
+        log_R_over_T0=log_R0,
+        nfev=int(sol.nfev),
+        time_unit=unit,
+    )

@@ -15,12 +15,12 @@ ROOT = Path(__file__).resolve().parent.parent
 Z = 4.0
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def _average_rows():
     return comparison.average_rows()
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def _mc_rows():
     return report.monte_carlo_rows()
 

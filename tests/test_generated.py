@@ -23,8 +23,14 @@ RTOL = 1e-12
 def _points(n=24, seed=3):
     rng = np.random.default_rng(seed)
     pts = list(zip(rng.uniform(0, 1, n), rng.uniform(-1, 1, n), np.exp(rng.uniform(-3, 3, n))))
-    edges = [(0.0, -1.0, 0.4), (1.0, -1.0, 0.4), (1.0, 0.999, 2.0), (0.0, 0.5, 1e-3),
-             (0.5, 0.0, 1e3), (1.0, 0.0, 0.4)]  # fmt: skip
+    edges = [
+        (0.0, -1.0, 0.4),
+        (1.0, -1.0, 0.4),
+        (1.0, 0.999, 2.0),
+        (0.0, 0.5, 1e-3),
+        (0.5, 0.0, 1e3),
+        (1.0, 0.0, 0.4),
+    ]
     return pts + edges
 
 
@@ -54,7 +60,11 @@ def _check(fn, ref, values):
         for k, f in ref.items():
             want = complex(f(*[mpmath.mpf(float(v)) for v in values]))
             assert abs(want.imag) < 1e-25
-            assert float(got[k]) == pytest.approx(want.real, rel=RTOL, abs=1e-14), (fn.__name__, k, values)
+            assert float(got[k]) == pytest.approx(want.real, rel=RTOL, abs=1e-14), (
+                fn.__name__,
+                k,
+                values,
+            )
 
 
 def test_relations_match_sympy():
@@ -62,7 +72,12 @@ def test_relations_match_sympy():
     cs = [rel.COEFF_SYMBOLS[k] for k in COEFFICIENT_NAMES]
     r, x = rel.r, rel.x
     cases = [
-        (generated.log_rates, _mp({"dlnT": rel.LOG_RATE_T, "dlnR": rel.LOG_RATE_R}, [r, x, *cs[:3]]), 3, True),
+        (
+            generated.log_rates,
+            _mp({"dlnT": rel.LOG_RATE_T, "dlnR": rel.LOG_RATE_R}, [r, x, *cs[:3]]),
+            3,
+            True,
+        ),
         (generated.rhs_rx, _mp({"dr": rel.r_rate(), "dx": rel.x_rate()}, [r, x, *cs]), 8, True),
         (generated.r_inf_linear, _mp({"r": rel.r_inf()}, cs[:3]), 3, None),
         (generated.x_inf_linear, _mp({"x": rel.x_inf_on_root()}, [r, *cs]), 8, False),
@@ -76,8 +91,9 @@ def test_relations_match_sympy():
         for fn, ref, n, with_x in cases:
             lead = [] if with_x is None else ([rv, xv] if with_x else [rv])
             _check(fn, ref, lead + vals[:n])
-        _check(generated.riccati_solution, ric,
-               [rng.uniform(0.01, 1), rng.uniform(1, 2), rng.uniform(-0.2, 0.2)])  # fmt: skip
+        _check(
+            generated.riccati_solution, ric, [rng.uniform(0.01, 1), rng.uniform(1, 2), rng.uniform(-0.2, 0.2)]
+        )
     k_lin = _mp({"K0": rel.smooth_limit_K0()}, [eps_n])
     k_exact = _mp({"K0": rel.smooth_limit_exact()}, [eps_n])
     for en in np.linspace(0, 1, 21):
@@ -98,8 +114,13 @@ def test_generated_is_fresh():
 
 def test_regeneration_into_temporary_folder_is_identical(tmp_path):
     env = {**os.environ, "PYTHONHASHSEED": "12345"}
-    subprocess.run([sys.executable, "-m", "derivation", "emit", "--out", str(tmp_path)], cwd=ROOT,
-                   env=env, check=True, capture_output=True)  # fmt: skip
+    subprocess.run(
+        [sys.executable, "-m", "derivation", "emit", "--out", str(tmp_path)],
+        cwd=ROOT,
+        env=env,
+        check=True,
+        capture_output=True,
+    )
     for name in ("__init__.py", "formulas.py", "paper_formulas.py"):
         assert (tmp_path / name).read_bytes() == (ROOT / "generated" / name).read_bytes(), name
 
@@ -130,9 +151,11 @@ def test_emitter_refuses_undeclared_symbols():
 
 
 def test_import_without_sympy():
-    code = ("import sys; sys.modules['sympy'] = None\n"
-            "import generated, roughgas.theory as t\n"
-            "print(generated.coefficients(0.9, 0.5, 0.4)['A'], t.steady_state(0.9, 0.5, 0.4).cos2)")  # fmt: skip
+    code = (
+        "import sys; sys.modules['sympy'] = None\n"
+        "import generated, roughgas.theory as t\n"
+        "print(generated.coefficients(0.9, 0.5, 0.4)['A'], t.steady_state(0.9, 0.5, 0.4).cos2)"
+    )
     out = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True)
     assert out.returncode == 0, out.stderr
 

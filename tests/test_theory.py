@@ -45,8 +45,11 @@ def test_paper_coefficients_reproduce_printed_eq96():
     for en, et, q in POINTS:
         got = theory.steady_state(en, et, q, coefficients="paper").cos2
         with mpmath.workdps(40):
-            want = f((1 + mpmath.mpf(en)) / 2, mpmath.mpf(q) * (1 - mpmath.mpf(et)) / (2 * (1 + mpmath.mpf(q))),
-                     mpmath.mpf(q))  # fmt: skip
+            want = f(
+                (1 + mpmath.mpf(en)) / 2,
+                mpmath.mpf(q) * (1 - mpmath.mpf(et)) / (2 * (1 + mpmath.mpf(q))),
+                mpmath.mpf(q),
+            )
         assert got == pytest.approx(float(want), rel=1e-12)
 
 
@@ -86,8 +89,9 @@ def test_relaxation_time_matches_riccati_decay():
     """tau_rel of eq. (98): |x - x_inf| ~ exp(-2 tau/tau_rel) for dx/dtau = -a0 - a1 x - a2 x^2."""
     rel = theory.relaxation(0.8, 0.8, 0.4)
     a0, a1, a2 = float(rel.a0), float(rel.a1), float(rel.a2)
-    sol = solve_ivp(lambda t, x: -a0 - a1 * x - a2 * x**2, (0, 30), [0.0], rtol=1e-12, atol=1e-15,
-                    dense_output=True)  # fmt: skip
+    sol = solve_ivp(
+        lambda t, x: -a0 - a1 * x - a2 * x**2, (0, 30), [0.0], rtol=1e-12, atol=1e-15, dense_output=True
+    )
     t1, t2 = 5.0, 10.0
     d1, d2 = (abs(sol.sol(t)[0] - rel.x_inf) for t in (t1, t2))
     rate = np.log(d1 / d2) / (t2 - t1)
