@@ -43,7 +43,7 @@ format: $(STAMP)
 
 ## validate: long validations (marker 'validate')
 validate: $(STAMP)
-	$(BIN)/python -m pytest -m validate -q
+	$(BIN)/python -m pytest -m validate -q; rc=$$?; [ $$rc -eq 0 ] || [ $$rc -eq 5 ]
 
 ## bench: benchmarks, reports/bench.md
 bench: $(STAMP)

@@ -74,22 +74,7 @@ def relation_rows():
             "<Delta> = 30 b Ttilde^2 Rtilde^2 under the ansatz (8); fixes the 20 and 40 of eq. (14).",
         )
     )
-    for rid, keys in (
-        ("eq:12", [k for k in form if k.startswith(("dT", "dR", "same"))]),
-        ("eq:14", [k for k in form if k.startswith(("b-eq", "<Delta>"))]),
-    ):
-        ok = all(form[k] for k in keys)
-        rows.append(
-            {
-                "id": rid,
-                "kind": "relation",
-                "paper": "form of eq. " + rid[3:],
-                "derived": "; ".join(f"{k}: {form[k]}" for k in keys),
-                "match": ok,
-                "difference": "0" if ok else "form differs",
-                "note": "Computed directly from the collision rule to first order in b.",
-            }
-        )
+    rows += _form_rows(coeffs, form)
     p88, d88 = _to_rel(paper.EQ88), rel.r_rate()
     rows.append(_row("eq:88", p88, d88, p88 - d88, "dr/dtau from eq. (12) with r = R/T."))
     p92, d92 = _to_rel(paper.EQ92), rel.x_rate()
@@ -109,9 +94,9 @@ def relation_rows():
         _row(
             "eq:95",
             sp.Eq(lhs95, rhs95),
-            "holds on B r^2 - (A - C) r - B = 0",
+            sp.expand(rel.r * (lhs95 - rhs95)),
             (lhs95 - rhs95).subs(rel.B, Bp).subs(_ON_ROOT),
-            "Identity on the root of eq. (93).",
+            "r (lhs - rhs) is the quadratic B r^2 - (A - C) r - B of eq. (93): zero on its root.",
         )
     )
     p94, d94 = _to_rel(paper.EQ94), rel.x_inf_linear()
@@ -147,16 +132,17 @@ def relation_rows():
             " O(eta_t^2) and the 4/3 time unit cancels, so eq. (20) is unaffected.",
         )
     )
-    d97 = rel.riccati()
-    p97 = {k: _to_rel(v) for k, v in paper.EQ97A.items()}
-    diff97 = sum(abs(sp.simplify(p97[k] - d97[k])) for k in d97)
+    keys = ("a0", "a1", "a2")
+    d97 = sp.Tuple(*(rel.riccati()[k] for k in keys))
+    p97 = sp.Tuple(*(_to_rel(paper.EQ97A[k]) for k in keys))
+    diff97 = sum(abs(sp.simplify(pp - dd)) for pp, dd in zip(p97, d97))
     rows.append(
         _row(
             "eq:97a",
             p97,
             d97,
             diff97,
-            "Coefficients of dx/dtau = -a0 - a1 x - a2 x^2 at r = r_inf, from eq. (92).",
+            "(a0, a1, a2) of dx/dtau = -a0 - a1 x - a2 x^2 at r = r_inf, from eq. (92).",
         )
     )
     sol = rel.riccati_solution()
@@ -188,6 +174,43 @@ def relation_rows():
         )
     )
     rows.append(_claim_row(coeffs))
+    return rows
+
+
+def _form_rows(coeffs, form):
+    """eqs. (12), (14): the derived rates against the printed forms with the derived coefficients."""
+    from .evolution import rates_in_x
+    from .model import R, T, a, m, x
+
+    rates = rates_in_x()
+    c = {rel.COEFF_SYMBOLS[k]: v for k, v in coeffs.items()}
+    A, B, C = rel.A, rel.B, rel.C
+    p12 = sp.Tuple(-A * T + B * (1 - x / 2) * R, B * T - C * (1 - x / 2) * R)
+    d12 = sp.Tuple(rates["T"], rates["R"])
+    TtRt = T * R / (q * m**2 * a**2)
+    r_ = R / T
+    # d<Delta>/dtau implied by eq. (14) with <Delta> = 30 x Ttilde Rtilde, eq. (31)
+    p14 = sp.Rational(3, 2) * TtRt * (-x * (rel.A1 + rel.B1 * r_) - (rel.A0 + rel.B0 * r_ + rel.C0 / r_))
+    cases = (
+        ("eq:12", p12, d12, [k for k in form if k.startswith(("dT", "dR", "same"))]),
+        (
+            "eq:14",
+            sp.Tuple(p14),
+            sp.Tuple(rates["Delta"]),
+            [k for k in form if k.startswith(("b-eq", "<Delta>"))],
+        ),
+    )
+    rows = []
+    for rid, printed, derived, keys in cases:
+        diff = sp.Tuple(*(sp.simplify(sp.expand(d - p.subs(c))) for p, d in zip(printed, derived)))
+        ok = all(form[k] for k in keys) and all(e == 0 for e in diff)
+        checks = "; ".join(f"{k}: {form[k]}" for k in keys)
+        note = "Rates computed directly from the collision rule to first order in b, against the printed form"
+        note += f" with the derived coefficients. {checks}."
+        rows.append(
+            {"id": rid, "kind": "relation", "paper": sp.sstr(printed), "derived": sp.sstr(derived),
+             "match": ok, "difference": sp.sstr(diff), "note": note}
+        )  # fmt: skip
     return rows
 
 

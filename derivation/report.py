@@ -13,8 +13,9 @@ from pathlib import Path
 import sympy as sp
 
 from . import montecarlo, paper
+from . import relations as rel
 from .comparison import Z_PASS, average_rows, coefficient_rows, intermediate_rows
-from .evolution import rates_in_x
+from .evolution import derive, rates_in_x
 from .model import R, T, a, eta_n, eta_t, m, q, x
 from .relation_checks import relation_rows
 
@@ -101,10 +102,58 @@ def monte_carlo_rows(workers=2):
     return rows
 
 
+def _attach_mc(rows, mc):
+    """Give each coefficient row the Monte Carlo verdicts of the rates that test it."""
+    for row in rows:
+        if row["kind"] != "coefficient":
+            continue
+        name = row["id"].split(":")[1]
+        tests = [m for m in mc if name in m["tests"].replace(",", " ").split()]
+        row["monte_carlo"] = [
+            {
+                "quantity": m["quantity"],
+                "eps_n": m["eps_n"],
+                "eps_t": m["eps_t"],
+                "q": m["q"],
+                "r": m["r"],
+                "z": m["z"],
+                "supports": m["supports"],
+            }
+            for m in tests
+        ]
+
+
+def _riccati_check(rows):
+    """Measured decay rate of eq. (97), integrated numerically, against 2/D (derived) and D/2."""
+    import numpy as np
+    from scipy.integrate import solve_ivp
+
+    point = (0.8, 0.8, 0.4)
+    coeffs, _ = derive()
+    sub = {eta_n: (1 + point[0]) / 2, eta_t: point[2] * (1 - point[1]) / (2 * (1 + point[2])), q: point[2]}
+    c = {rel.COEFF_SYMBOLS[k]: float(v.subs(sub)) for k, v in coeffs.items()}
+    r_inf = float(rel.r_inf().subs(c))
+    a = {k: float(v.subs(c).subs(rel.r, r_inf)) for k, v in rel.riccati().items()}
+    sol = solve_ivp(lambda t, y: -a["a0"] - a["a1"] * y - a["a2"] * y**2, (0, 40), [0.0],
+                    rtol=1e-12, atol=1e-15, dense_output=True)  # fmt: skip
+    x_inf = sol.sol(40.0)[0]
+    d1, d2 = (abs(sol.sol(t)[0] - x_inf) for t in (4.0, 8.0))
+    rate = float(np.log(d1 / d2) / 4.0)
+    D = float(np.sqrt(a["a1"] ** 2 - 4 * a["a0"] * a["a2"]))
+    for row in rows:
+        if row["id"] == "eq:rel_time":
+            row["numeric_check"] = {"eps_n": point[0], "eps_t": point[1], "q": point[2],
+                                    "measured_decay_rate": rate, "2/tau_rel_derived": D,
+                                    "2/tau_rel_printed": 4 / D}  # fmt: skip
+
+
 def build():
     """All rows and Monte Carlo rows."""
     rows = average_rows() + intermediate_rows() + coefficient_rows() + relation_rows()
-    return {"rows": rows, "monte_carlo": monte_carlo_rows()}
+    mc = monte_carlo_rows()
+    _attach_mc(rows, mc)
+    _riccati_check(rows)
+    return {"rows": rows, "monte_carlo": mc}
 
 
 def _atomic_write(path, text):
@@ -158,10 +207,20 @@ def markdown(report):
         ]
         for r in (r for r in rows if r["kind"] == kind):
             chk = r.get("monte_carlo")
-            if chk:
+            if chk and r["kind"] != "coefficient":
                 num = (
                     f"MC {chk['mc']:.5g} ± {chk['stderr']:.2g}; z(derived) = "
                     f"{chk['z_derived']:.1f}, z(paper) = {chk['z_paper']:.1f} → {chk['supports']}"
+                )
+            elif r["kind"] == "coefficient":
+                zs = r["monte_carlo"]
+                ok = sum("derived" in m["supports"] for m in zs)
+                num = f"MC: {ok}/{len(zs)} rates support derived (see Monte Carlo table)"
+            elif r["id"] == "eq:rel_time":
+                c = r["numeric_check"]
+                num = (
+                    f"eq. (97) integrated: decay rate {c['measured_decay_rate']:.6g};"
+                    f" derived 2/τ_rel = {c['2/tau_rel_derived']:.6g}, printed {c['2/tau_rel_printed']:.6g}"
                 )
             elif "numeric_check" in r:
                 c = r["numeric_check"]
