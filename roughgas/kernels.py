@@ -1,0 +1,174 @@
+"""numba kernels of the DSMC sweep (parallel, no fastmath, cached compilation).
+
+Particles live in cells of CELL rows.  A sweep (1) shuffles every cell in place while applying the
+rescaling, (2) permutes half-cell blocks globally, (3) pairs rows (2k, 2k+1) of each cell, takes the
+exact maximum U of |v12| over all pairs, (4) accepts each pair with probability f |v12|/U, draws n
+from the collision kernel ~ max(0, -n.v12) and applies eq. (3), (5) returns per-cell sums.
+Random numbers: counter-based splitmix64 keyed by (seed, sweep, cell), so a run is reproducible
+bit for bit whatever the thread count; reductions are per cell, summed in a fixed order.
+"""
+
+import numpy as np
+from numba import njit, prange
+
+CELL = 2048
+_GOLDEN = np.uint64(0x9E3779B97F4A7C15)
+_M1 = np.uint64(0xBF58476D1CE4E5B9)
+_M2 = np.uint64(0x94D049BB133111EB)
+_TO_UNIT = 1.0 / 9007199254740992.0  # 2^-53
+
+
+@njit(inline="always")
+def _mix(z):
+    z = (z ^ (z >> np.uint64(30))) * _M1
+    z = (z ^ (z >> np.uint64(27))) * _M2
+    return z ^ (z >> np.uint64(31))
+
+
+@njit(inline="always")
+def _next(state):
+    state = state + _GOLDEN
+    return state, float(_mix(state) >> np.uint64(11)) * _TO_UNIT
+
+
+@njit(inline="always")
+def stream(key, index):
+    """Initial state of the random stream number `index` under `key`."""
+    return _mix(key ^ _mix(np.uint64(index) + _GOLDEN))
+
+
+@njit(parallel=True, cache=True)
+def mix_cells(v, w, out_v, out_w, order, block, key, shift, sv, sw, cellmax):
+    """One pass per destination cell: gather its half-cell blocks (order[b] is the source block of
+    destination block b; rows past the last full block stay in place), rescale v <- (v - shift) sv,
+    w <- w sw, Fisher-Yates shuffle the cell in cache, and store the cell's max |v12| over pairs."""
+    n = v.shape[0]
+    ncell = cellmax.shape[0]
+    full = order.shape[0] * block
+    for c in prange(ncell):
+        lo, hi = c * CELL, min((c + 1) * CELL, n)
+        for i in range(lo, hi):
+            src = order[i // block] * block + i % block if i < full else i
+            for k in range(3):
+                out_v[i, k] = (v[src, k] - shift[k]) * sv
+                out_w[i, k] = w[src, k] * sw
+        st = stream(key, c)
+        for i in range(hi - 1, lo, -1):
+            st, u = _next(st)
+            j = lo + int(u * (i - lo + 1))
+            for k in range(3):
+                t = out_v[i, k]
+                out_v[i, k] = out_v[j, k]
+                out_v[j, k] = t
+                t = out_w[i, k]
+                out_w[i, k] = out_w[j, k]
+                out_w[j, k] = t
+        best = 0.0
+        for i in range(lo, hi - 1, 2):
+            d0 = out_v[i, 0] - out_v[i + 1, 0]
+            d1 = out_v[i, 1] - out_v[i + 1, 1]
+            d2 = out_v[i, 2] - out_v[i + 1, 2]
+            sq = d0 * d0 + d1 * d1 + d2 * d2
+            if sq > best:
+                best = sq
+        cellmax[c] = np.sqrt(best)
+
+
+@njit(inline="always")
+def _collide(v, w, i, j, nx, ny, nz, eta_n, eta_t, inv_q, spin):
+    """eq. (3) with delta of eq. (def_delta) for a = m = 1; n points from j to i."""
+    gx, gy, gz = v[i, 0] - v[j, 0], v[i, 1] - v[j, 1], v[i, 2] - v[j, 2]
+    if spin:
+        sx, sy, sz = w[i, 0] + w[j, 0], w[i, 1] + w[j, 1], w[i, 2] + w[j, 2]
+        gx += ny * sz - nz * sy
+        gy += nz * sx - nx * sz
+        gz += nx * sy - ny * sx
+    gn = gx * nx + gy * ny + gz * nz
+    cn = (eta_n - eta_t) * gn
+    dx, dy, dz = eta_t * gx + cn * nx, eta_t * gy + cn * ny, eta_t * gz + cn * nz
+    v[i, 0] -= dx
+    v[i, 1] -= dy
+    v[i, 2] -= dz
+    v[j, 0] += dx
+    v[j, 1] += dy
+    v[j, 2] += dz
+    if spin:
+        k = eta_t * inv_q  # n x delta / (q a) = (eta_t / q) n x g
+        ox, oy, oz = k * (ny * gz - nz * gy), k * (nz * gx - nx * gz), k * (nx * gy - ny * gx)
+        w[i, 0] += ox
+        w[i, 1] += oy
+        w[i, 2] += oz
+        w[j, 0] += ox
+        w[j, 1] += oy
+        w[j, 2] += oz
+
+
+@njit(parallel=True, cache=True)
+def collide_pairs(v, w, key, f_over_u, eta_n, eta_t, inv_q, spin, counts, mom, with_cos2):
+    """Accept each pair (2k, 2k+1) with probability f |v12| / U, n ~ max(0, -n.v12) on the sphere,
+    apply eq. (3); then, with the cell still in cache, its moments (see cell_moments)."""
+    n = v.shape[0]
+    ncell = counts.shape[0]
+    for c in prange(ncell):
+        lo, hi = c * CELL, min((c + 1) * CELL, n)
+        st = stream(key, c)
+        hits = 0
+        for i in range(lo, hi - 1, 2):
+            j = i + 1
+            d0, d1, d2 = v[i, 0] - v[j, 0], v[i, 1] - v[j, 1], v[i, 2] - v[j, 2]
+            s = np.sqrt(d0 * d0 + d1 * d1 + d2 * d2)
+            st, u = _next(st)
+            if u >= f_over_u * s or s == 0.0:
+                continue
+            hits += 1
+            # unit vector along v12 and an orthonormal basis (Duff et al. 2017)
+            ex, ey, ez = d0 / s, d1 / s, d2 / s
+            sg = 1.0 if ez >= 0.0 else -1.0
+            aa = -1.0 / (sg + ez)
+            bb = ex * ey * aa
+            b1x, b1y, b1z = 1.0 + sg * ex * ex * aa, sg * bb, -sg * ex
+            b2x, b2y, b2z = bb, sg + ey * ey * aa, -ey
+            st, u1 = _next(st)
+            st, u2 = _next(st)
+            c_ = -np.sqrt(u1)  # n.e = -sqrt(u): density ~ |cos| on the approaching hemisphere
+            s_ = np.sqrt(1.0 - u1)
+            ph = 2.0 * np.pi * u2
+            cp, sp_ = s_ * np.cos(ph), s_ * np.sin(ph)
+            nx = c_ * ex + cp * b1x + sp_ * b2x
+            ny = c_ * ey + cp * b1y + sp_ * b2y
+            nz = c_ * ez + cp * b1z + sp_ * b2z
+            _collide(v, w, i, j, nx, ny, nz, eta_n, eta_t, inv_q, spin)
+        counts[c] = hits
+        _moments_of(v, w, lo, hi, mom, c, with_cos2)
+
+
+@njit(inline="always")
+def _moments_of(v, w, lo, hi, out, c, with_cos2):
+    s0 = s1 = s2 = sv = sw = sc = 0.0
+    cnt = 0
+    for i in range(lo, hi):
+        a0, a1, a2 = v[i, 0], v[i, 1], v[i, 2]
+        b0, b1, b2 = w[i, 0], w[i, 1], w[i, 2]
+        s0 += a0
+        s1 += a1
+        s2 += a2
+        vv = a0 * a0 + a1 * a1 + a2 * a2
+        ww = b0 * b0 + b1 * b1 + b2 * b2
+        sv += vv
+        sw += ww
+        if with_cos2:
+            den = vv * ww
+            if den > 0.0:
+                vw = a0 * b0 + a1 * b1 + a2 * b2
+                sc += vw * vw / den
+                cnt += 1
+    out[c, 0], out[c, 1], out[c, 2] = s0, s1, s2
+    out[c, 3], out[c, 4], out[c, 5], out[c, 6] = sv, sw, sc, cnt
+
+
+@njit(parallel=True, cache=True)
+def cell_moments(v, w, out, with_cos2):
+    """Per cell: sum v (3), sum v^2, sum w^2, sum cos^2 theta, count of v, w != 0 (eq. 4)."""
+    n = v.shape[0]
+    for c in prange(out.shape[0]):
+        _moments_of(v, w, c * CELL, min((c + 1) * CELL, n), out, c, with_cos2)
