@@ -1,8 +1,9 @@
 """Homogeneous DSMC of rough inelastic spheres (molecular chaos, no positions).
 
 Collision rule: eqs. (1)-(4), (def_delta).  Units m = a = 1, I = q.  Time is the paper's
-tau = omega_E t: a sweep advances tau by 4 f sqrt(T/pi)/U, exactly the expected number of
-collisions per particle (omega_E = 16 (pi T/m)^(1/2) n a^2 g2 is the Enskog collision frequency).
+tau = omega_E t, the expected number of collisions per particle (omega_E = 16 (pi T/m)^(1/2)
+n a^2 g2 is the Enskog collision frequency): a sweep of fixed physical dt advances tau by
+omega_E dt, integrated with sqrt(T) at the start and the end of the sweep.
 Velocities are rescaled to T = 1 every sweep (log scale kept, total momentum reset to zero), so
 long runs never underflow.  Observables are computed only when asked for.
 """
@@ -16,7 +17,7 @@ import numpy as np
 
 import generated
 
-from .engines import make_engine
+from .engines import candidate_rate, make_engine
 
 OBSERVABLES = ("T", "R", "r", "cos2")
 
@@ -41,8 +42,8 @@ class DSMCResult:
     sweeps: int
     wall_s: float
     backend: str
-    step_fraction: float
-    truncated_pairs: int  # pairs whose acceptance exceeded 1 (none: U is the exact maximum)
+    step: float  # tau per sweep
+    truncated_pairs: int  # candidates whose acceptance exceeded 1 (speed grew past the majorant)
     batches: int
     log_T: float  # ln T(tau)/T(0)
     series: dict | None = None  # tau, T, R, r, cos2 at every sweep (T, R relative to T(0))
@@ -116,13 +117,13 @@ def initial_state(rng, particles, q, r0=1.0, omega_zero=False):
 
 
 def simulate(eps_n, eps_t, q, *, particles, tau, discard=0.0, seed=0, r0=1.0, omega_zero=False,
-             observe=("r", "cos2"), series=False, histogram=False, step_fraction=1.0, nbatch=10,
+             observe=("r", "cos2"), series=False, histogram=False, step=0.5, nbatch=10,
              backend="auto", progress=None):  # fmt: skip
     """Run the DSMC to tau (collisions per particle) and average over [discard, tau].
 
     observe: which steady means to compute ('r', 'cos2'); series: record tau, T, R, r, cos2 every
-    sweep; histogram: f(|cos theta|) classes at the end.  step_fraction f in (0, 1] scales the
-    acceptance and the tau per sweep (partial steps; the pairing bias is O(f)).  With eps_t = 1
+    sweep; histogram: f(|cos theta|) classes at the end.  step is the tau per sweep (collisions per
+    particle between two mixings of the cells; halve it to measure the step bias).  With eps_t = 1
     and no spin observable, the rotational update is skipped.
     """
     generated.check_parameters(eps_n, eps_t, q)
@@ -133,8 +134,8 @@ def simulate(eps_n, eps_t, q, *, particles, tau, discard=0.0, seed=0, r0=1.0, om
         raise ValueError(f"tau must be finite and > 0; got {tau!r}")
     if not (math.isfinite(discard) and 0 <= discard < tau):
         raise ValueError(f"discard must lie in [0, tau); got {discard!r}")
-    if not (0 < step_fraction <= 1):
-        raise ValueError(f"step_fraction must lie in (0, 1]; got {step_fraction!r}")
+    if not (math.isfinite(step) and 0 < step <= 2):
+        raise ValueError(f"step must lie in (0, 2] (collisions per particle per sweep); got {step!r}")
     if not (math.isfinite(r0) and r0 >= 0):
         raise ValueError(f"r0 must be finite and >= 0; got {r0!r}")
     bad = set(observe) - set(OBSERVABLES)
@@ -150,7 +151,7 @@ def simulate(eps_n, eps_t, q, *, particles, tau, discard=0.0, seed=0, r0=1.0, om
     mom = eng.moments(want_cos2)
     n = float(particles)
     T_sim = mom[3] / (3 * n)
-    log_T, t, sweeps, collisions = 0.0, 0.0, 0, 0
+    log_T, t, sweeps, collisions, truncated = 0.0, 0.0, 0, 0, 0
     samples = {"r": [], "cos2": []}
     rec = {k: [] for k in ("tau", "T", "R", "r", "cos2")} if series else None
 
@@ -168,13 +169,16 @@ def simulate(eps_n, eps_t, q, *, particles, tau, discard=0.0, seed=0, r0=1.0, om
     while t < tau:
         sv = 1.0 / math.sqrt(T_sim)
         shift = mom[:3] / n
-        u, hits, mom = eng.sweep(shift, sv, sv, step_fraction, want_cos2)
+        T_start = (T_sim - float(shift @ shift) / 3.0) * sv * sv  # after the rescale: ~1
+        hits, trunc, mom = eng.sweep(shift, sv, sv, candidate_rate(step, T_start), want_cos2)
         log_T += math.log(T_sim)  # T_phys = exp(log_T) T_sim, T_sim = 1 after the rescale
-        if u == 0.0:
-            raise RuntimeError("all pair velocities vanished: the gas has frozen")
-        t += 4.0 * step_fraction * math.sqrt(1.0 / math.pi) / u
+        T_end = mom[3] / (3 * n)
+        if T_end == 0.0:
+            raise RuntimeError("all velocities vanished: the gas has frozen")
+        t += step * (1.0 + math.sqrt(T_end / T_start)) / 2.0  # omega_E ~ sqrt(T), trapezoid
         sweeps += 1
         collisions += hits
+        truncated += trunc
         T_, R_, c2 = record(mom)
         T_sim = T_
         if series:
@@ -198,6 +202,6 @@ def simulate(eps_n, eps_t, q, *, particles, tau, discard=0.0, seed=0, r0=1.0, om
         eps_n=eps_n, eps_t=eps_t, q=q, particles=particles, seed=seed, tau=t, discard=discard,
         r=r_m, r_err=r_e, cos2=c_m, cos2_err=c_e, collisions=collisions,
         collisions_per_particle=2.0 * collisions / n, sweeps=sweeps, wall_s=wall, backend=eng.name,
-        step_fraction=step_fraction, truncated_pairs=0, batches=max(nb, nb2),
+        step=step, truncated_pairs=truncated, batches=max(nb, nb2),
         log_T=log_T + math.log(T_sim), series=rec, histograms=hist,
     )  # fmt: skip

@@ -1,12 +1,17 @@
-"""DSMC sweep engines: numba (parallel kernels) and a pure-numpy fallback with the same algorithm.
+"""DSMC sweep engines: numba (parallel kernels) and a pure-numpy fallback, same algorithm.
 
-Both pair particles disjointly at random, use the exact majorant U = max |v12| over the sweep's
-pairs, accept a pair with probability f |v12| / U, draw n ~ max(0, -n.v12) and apply eq. (3).
+Both mix the particles into random cells each sweep and run Bird's no-time-counter scheme inside
+each cell: candidate pairs drawn with replacement, majorant U_c = 2 (1 + margin) x the cell's
+velocity radius (a true bound on every |v_ij| in the cell), acceptance |v_ij|/U_c, n drawn from
+the collision kernel ~ max(0, -n.v_ij), eq. (3).  K_c, the number of candidates of cell c, is
+proportional to M_c U_c, so all cells share one time step.
 """
+
+import math
 
 import numpy as np
 
-from .collision import eta_n_of, eta_t_of
+from .collision import collide, eta_n_of, eta_t_of
 
 try:
     from . import kernels
@@ -16,9 +21,19 @@ except ImportError:  # numba is optional: the numpy engine below is the fallback
     kernels = None
     HAVE_NUMBA = False
 
+MARGIN = 0.05  # headroom of the majorant for speeds that grow within a sweep (spin -> translation)
+
+
+def candidate_rate(dtau, T_start):
+    """Candidates per particle per unit majorant: K_c = rate M_c U_c gives dtau per sweep.
+
+    Expected collisions per particle = 8 K sqrt(T/pi) / (M U) (E|v12| = 4 sqrt(T/pi), m = 1).
+    """
+    return dtau * math.sqrt(math.pi) / (8.0 * math.sqrt(T_start))
+
 
 class NumbaEngine:
-    """Cache-local cells shuffled every sweep, half-cell blocks permuted globally."""
+    """Cells of kernels.CELL rows; half-cell blocks permuted globally every sweep."""
 
     name = "numba"
 
@@ -29,8 +44,9 @@ class NumbaEngine:
         self.ncell = (n + kernels.CELL - 1) // kernels.CELL
         self.block = kernels.CELL // 2
         self.nblocks = n // self.block
-        self._cellmax = np.empty(self.ncell)
-        self._counts = np.zeros(self.ncell, dtype=np.int64)
+        self._radius = np.empty(self.ncell)
+        self._centre = np.empty((self.ncell, 3))
+        self._counts = np.zeros((self.ncell, 2), dtype=np.int64)
         self._mom = np.empty((self.ncell, 7))
         self._rng = np.random.default_rng(seed)
         self.eta_n, self.eta_t, self.inv_q = float(eta_n_of(eps_n)), float(eta_t_of(eps_t, q)), 1.0 / q
@@ -39,25 +55,26 @@ class NumbaEngine:
     def _key(self):
         return np.uint64(self._rng.integers(0, 2**63, dtype=np.int64))
 
-    def sweep(self, shift, sv, sw, f, with_cos2):
-        """Mix, collide; returns (U, collisions, moments after the sweep)."""
+    def sweep(self, shift, sv, sw, rate, with_cos2):
+        """Mix and collide; returns (collisions, truncations, moments after the sweep)."""
         order = self._rng.permutation(self.nblocks).astype(np.int64)
         kernels.mix_cells(self.v, self.w, self._bv, self._bw, order, self.block, self._key(),
-                          np.ascontiguousarray(shift, dtype=float), sv, sw, self._cellmax)  # fmt: skip
+                          np.ascontiguousarray(shift, dtype=float), sv, sw, self._radius, self._centre)  # fmt: skip
         self.v, self._bv = self._bv, self.v
         self.w, self._bw = self._bw, self.w
-        u = float(self._cellmax.max())
-        kernels.collide_pairs(self.v, self.w, self._key(), f / u if u > 0 else 0.0, self.eta_n,
-                              self.eta_t, self.inv_q, self.spin, self._counts, self._mom, with_cos2)  # fmt: skip
-        return u, int(self._counts.sum()), self._mom.sum(axis=0)
+        kernels.collide_cells(self.v, self.w, self._key(), rate, MARGIN, self._radius, self._centre,
+                              self.eta_n, self.eta_t, self.inv_q, self.spin, self._counts, self._mom,
+                              with_cos2)  # fmt: skip
+        hits, trunc = self._counts.sum(axis=0)
+        return int(hits), int(trunc), self._mom.sum(axis=0)
 
     def moments(self, with_cos2):
         kernels.cell_moments(self.v, self.w, self._mom, with_cos2)
         return self._mom.sum(axis=0)
 
 
-def _sample_normals(rng, e):
-    """n with density ~ max(0, -n.e) for unit vectors e (rows)."""
+def sample_normals(rng, e):
+    """n with density ~ max(0, -n.e) for unit vectors e (rows); basis of Duff et al. (2017)."""
     sg = np.where(e[:, 2] >= 0, 1.0, -1.0)
     aa = -1.0 / (sg + e[:, 2])
     bb = e[:, 0] * e[:, 1] * aa
@@ -68,49 +85,73 @@ def _sample_normals(rng, e):
     return (-np.sqrt(u1))[:, None] * e + (s * np.cos(ph))[:, None] * b1 + (s * np.sin(ph))[:, None] * b2
 
 
+def moments_of(v, w, with_cos2):
+    vv, ww = np.einsum("ij,ij->i", v, v), np.einsum("ij,ij->i", w, w)
+    out = np.zeros(7)
+    out[:3], out[3], out[4] = v.sum(axis=0), vv.sum(), ww.sum()
+    if with_cos2:
+        den = vv * ww
+        ok = den > 0
+        vw = np.einsum("ij,ij->i", v[ok], w[ok])
+        out[5], out[6] = np.sum(vw * vw / den[ok]), ok.sum()
+    return out
+
+
 class NumpyEngine:
-    """Global random permutation each sweep, vectorised pair updates (roughgas.collision)."""
+    """Global permutation into cells of CELL rows; candidates processed in rounds, one per cell."""
 
     name = "numpy"
+    CELL = 512
 
     def __init__(self, v, w, seed, eps_n, eps_t, q, spin):
         self.v, self.w = v, w
         self._rng = np.random.default_rng(seed)
         self.eps_n, self.eps_t, self.q, self.spin = eps_n, eps_t, q, bool(spin)
+        n = v.shape[0]
+        ncell = max(1, n // self.CELL)
+        self.lo = np.arange(ncell) * self.CELL
+        self.size = np.full(ncell, self.CELL)
+        self.size[-1] = n - self.lo[-1]
 
-    def sweep(self, shift, sv, sw, f, with_cos2):
-        from .collision import collide
-
-        perm = self._rng.permutation(self.v.shape[0])
+    def sweep(self, shift, sv, sw, rate, with_cos2):
+        rng = self._rng
+        perm = rng.permutation(self.v.shape[0])
         self.v = (self.v[perm] - shift) * sv
         self.w = self.w[perm] * sw
-        i = np.arange(0, self.v.shape[0] - 1, 2)
-        d = self.v[i] - self.v[i + 1]
-        s = np.sqrt(np.einsum("ij,ij->i", d, d))
-        u = float(s.max()) if len(s) else 0.0
-        if u == 0.0:
-            return u, 0, self.moments(with_cos2)
-        acc = (self._rng.random(len(s)) < (f / u) * s) & (s > 0)
-        ia, ja = i[acc], i[acc] + 1
-        n = _sample_normals(self._rng, d[acc] / s[acc][:, None])
-        v1, v2, w1, w2 = collide(self.v[ia], self.v[ja], self.w[ia], self.w[ja], n,
-                                 self.eps_n, self.eps_t, self.q)  # fmt: skip
-        self.v[ia], self.v[ja] = v1, v2
-        if self.spin:
-            self.w[ia], self.w[ja] = w1, w2
-        return u, int(acc.sum()), self.moments(with_cos2)
+        lo, size = self.lo, self.size
+        centre = np.add.reduceat(self.v, lo, axis=0) / size[:, None]
+        d = self.v - np.repeat(centre, size, axis=0)
+        radius = np.sqrt(np.maximum.reduceat(np.einsum("ij,ij->i", d, d), lo))
+        u_c = 2.0 * (1.0 + MARGIN) * radius
+        kc = rate * size * u_c
+        k = np.floor(kc).astype(np.int64)
+        k += rng.random(len(k)) < kc - k
+        hits = trunc = 0
+        for rnd in range(int(k.max()) if len(k) else 0):
+            act = np.nonzero(k > rnd)[0]
+            m = size[act]
+            i = lo[act] + np.floor(rng.random(len(act)) * m).astype(np.int64)
+            j = lo[act] + np.floor(rng.random(len(act)) * (m - 1)).astype(np.int64)
+            j += j >= i
+            dv = self.v[i] - self.v[j]
+            s = np.sqrt(np.einsum("ij,ij->i", dv, dv))
+            p = s / u_c[act]
+            trunc += int(np.sum(p > 1.0))
+            acc = (rng.random(len(act)) < p) & (s > 0)
+            if not acc.any():
+                continue
+            ia, ja = i[acc], j[acc]
+            n = sample_normals(rng, dv[acc] / s[acc][:, None])
+            v1, v2, w1, w2 = collide(self.v[ia], self.v[ja], self.w[ia], self.w[ja], n,
+                                     self.eps_n, self.eps_t, self.q)  # fmt: skip
+            self.v[ia], self.v[ja] = v1, v2
+            if self.spin:
+                self.w[ia], self.w[ja] = w1, w2
+            hits += int(acc.sum())
+        return hits, trunc, moments_of(self.v, self.w, with_cos2)
 
     def moments(self, with_cos2):
-        v, w = self.v, self.w
-        vv, ww = np.einsum("ij,ij->i", v, v), np.einsum("ij,ij->i", w, w)
-        out = np.zeros(7)
-        out[:3], out[3], out[4] = v.sum(axis=0), vv.sum(), ww.sum()
-        if with_cos2:
-            den = vv * ww
-            ok = den > 0
-            vw = np.einsum("ij,ij->i", v[ok], w[ok])
-            out[5], out[6] = np.sum(vw * vw / den[ok]), ok.sum()
-        return out
+        return moments_of(self.v, self.w, with_cos2)
 
 
 def make_engine(backend, *args):

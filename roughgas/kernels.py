@@ -1,9 +1,9 @@
 """numba kernels of the DSMC sweep (parallel, no fastmath, cached compilation).
 
-Particles live in cells of CELL rows.  A sweep (1) shuffles every cell in place while applying the
-rescaling, (2) permutes half-cell blocks globally, (3) pairs rows (2k, 2k+1) of each cell, takes the
-exact maximum U of |v12| over all pairs, (4) accepts each pair with probability f |v12|/U, draws n
-from the collision kernel ~ max(0, -n.v12) and applies eq. (3), (5) returns per-cell sums.
+Particles live in cells of CELL rows, cache-sized.  A sweep (1) gathers each cell from two random
+half-cell blocks of the previous sweep, rescales and shuffles it in cache and measures its velocity
+radius; (2) runs Bird's no-time-counter collisions inside every cell with a per-cell majorant (draws
+n from the collision kernel ~ max(0, -n.v12), applies eq. 3) and returns per-cell moments.
 Random numbers: counter-based splitmix64 keyed by (seed, sweep, cell), so a run is reproducible
 bit for bit whatever the thread count; reductions are per cell, summed in a fixed order.
 """
@@ -38,10 +38,11 @@ def stream(key, index):
 
 
 @njit(parallel=True, cache=True)
-def mix_cells(v, w, out_v, out_w, order, block, key, shift, sv, sw, cellmax):
+def mix_cells(v, w, out_v, out_w, order, block, key, shift, sv, sw, cellmax, centre):
     """One pass per destination cell: gather its half-cell blocks (order[b] is the source block of
     destination block b; rows past the last full block stay in place), rescale v <- (v - shift) sv,
-    w <- w sw, Fisher-Yates shuffle the cell in cache, and store the cell's max |v12| over pairs."""
+    w <- w sw, Fisher-Yates shuffle the cell in cache, and store the cell's radius
+    max |v - <v>_cell| (cellmax) and mean velocity (centre): 2 x radius bounds every |v_ij| in it."""
     n = v.shape[0]
     ncell = cellmax.shape[0]
     full = order.shape[0] * block
@@ -63,14 +64,20 @@ def mix_cells(v, w, out_v, out_w, order, block, key, shift, sv, sw, cellmax):
                 t = out_w[i, k]
                 out_w[i, k] = out_w[j, k]
                 out_w[j, k] = t
+        m0 = m1 = m2 = 0.0
+        for i in range(lo, hi):
+            m0 += out_v[i, 0]
+            m1 += out_v[i, 1]
+            m2 += out_v[i, 2]
+        inv = 1.0 / (hi - lo)
+        m0, m1, m2 = m0 * inv, m1 * inv, m2 * inv
         best = 0.0
-        for i in range(lo, hi - 1, 2):
-            d0 = out_v[i, 0] - out_v[i + 1, 0]
-            d1 = out_v[i, 1] - out_v[i + 1, 1]
-            d2 = out_v[i, 2] - out_v[i + 1, 2]
+        for i in range(lo, hi):
+            d0, d1, d2 = out_v[i, 0] - m0, out_v[i, 1] - m1, out_v[i, 2] - m2
             sq = d0 * d0 + d1 * d1 + d2 * d2
             if sq > best:
                 best = sq
+        centre[c, 0], centre[c, 1], centre[c, 2] = m0, m1, m2
         cellmax[c] = np.sqrt(best)
 
 
@@ -104,41 +111,66 @@ def _collide(v, w, i, j, nx, ny, nz, eta_n, eta_t, inv_q, spin):
 
 
 @njit(parallel=True, cache=True)
-def collide_pairs(v, w, key, f_over_u, eta_n, eta_t, inv_q, spin, counts, mom, with_cos2):
-    """Accept each pair (2k, 2k+1) with probability f |v12| / U, n ~ max(0, -n.v12) on the sphere,
-    apply eq. (3); then, with the cell still in cache, its moments (see cell_moments)."""
+def collide_cells(v, w, key, rate, margin, cellmax, centre, eta_n, eta_t, inv_q, spin, counts, mom,
+                  with_cos2):  # fmt: skip
+    """Bird's no-time-counter scheme inside each cell, candidates processed sequentially.
+
+    Cell c draws K_c = rate M_c U_c candidate pairs (i != j uniform in the cell, fractional part
+    by a Bernoulli draw), U_c = 2 (1 + margin) radius_c, and accepts one with probability
+    |v_ij| / U_c (n ~ max(0, -n.v_ij)).  K_c proportional to U_c keeps one common time step.
+    A particle may collide several times per sweep (no disjoint-pairing bias).  Acceptances
+    above 1 (a collision pushed a speed past the bound) are counted in counts[c, 1].
+    """
     n = v.shape[0]
     ncell = counts.shape[0]
     for c in prange(ncell):
         lo, hi = c * CELL, min((c + 1) * CELL, n)
+        m = hi - lo
         st = stream(key, c)
         hits = 0
-        for i in range(lo, hi - 1, 2):
-            j = i + 1
-            d0, d1, d2 = v[i, 0] - v[j, 0], v[i, 1] - v[j, 1], v[i, 2] - v[j, 2]
-            s = np.sqrt(d0 * d0 + d1 * d1 + d2 * d2)
+        trunc = 0
+        if m >= 2 and cellmax[c] > 0.0:
+            u_c = 2.0 * (1.0 + margin) * cellmax[c]
+            kc = rate * m * u_c
+            k = int(kc)
             st, u = _next(st)
-            if u >= f_over_u * s or s == 0.0:
-                continue
-            hits += 1
-            # unit vector along v12 and an orthonormal basis (Duff et al. 2017)
-            ex, ey, ez = d0 / s, d1 / s, d2 / s
-            sg = 1.0 if ez >= 0.0 else -1.0
-            aa = -1.0 / (sg + ez)
-            bb = ex * ey * aa
-            b1x, b1y, b1z = 1.0 + sg * ex * ex * aa, sg * bb, -sg * ex
-            b2x, b2y, b2z = bb, sg + ey * ey * aa, -ey
-            st, u1 = _next(st)
-            st, u2 = _next(st)
-            c_ = -np.sqrt(u1)  # n.e = -sqrt(u): density ~ |cos| on the approaching hemisphere
-            s_ = np.sqrt(1.0 - u1)
-            ph = 2.0 * np.pi * u2
-            cp, sp_ = s_ * np.cos(ph), s_ * np.sin(ph)
-            nx = c_ * ex + cp * b1x + sp_ * b2x
-            ny = c_ * ey + cp * b1y + sp_ * b2y
-            nz = c_ * ez + cp * b1z + sp_ * b2z
-            _collide(v, w, i, j, nx, ny, nz, eta_n, eta_t, inv_q, spin)
-        counts[c] = hits
+            if u < kc - k:
+                k += 1
+            inv_u = 1.0 / u_c
+            for _ in range(k):
+                st, u = _next(st)
+                i = lo + int(u * m)
+                st, u = _next(st)
+                j = lo + int(u * (m - 1))
+                if j >= i:
+                    j += 1
+                d0, d1, d2 = v[i, 0] - v[j, 0], v[i, 1] - v[j, 1], v[i, 2] - v[j, 2]
+                s = np.sqrt(d0 * d0 + d1 * d1 + d2 * d2)
+                p = s * inv_u
+                if p > 1.0:
+                    trunc += 1
+                st, u = _next(st)
+                if u >= p or s == 0.0:
+                    continue
+                hits += 1
+                ex, ey, ez = d0 / s, d1 / s, d2 / s
+                sg = 1.0 if ez >= 0.0 else -1.0
+                aa = -1.0 / (sg + ez)
+                bb = ex * ey * aa
+                b1x, b1y, b1z = 1.0 + sg * ex * ex * aa, sg * bb, -sg * ex
+                b2x, b2y, b2z = bb, sg + ey * ey * aa, -ey
+                st, u1 = _next(st)
+                st, u2 = _next(st)
+                c_ = -np.sqrt(u1)  # n.e = -sqrt(u): density ~ |cos| on the approaching hemisphere
+                s_ = np.sqrt(1.0 - u1)
+                ph = 2.0 * np.pi * u2
+                cp, sp_ = s_ * np.cos(ph), s_ * np.sin(ph)
+                nx = c_ * ex + cp * b1x + sp_ * b2x
+                ny = c_ * ey + cp * b1y + sp_ * b2y
+                nz = c_ * ez + cp * b1z + sp_ * b2z
+                _collide(v, w, i, j, nx, ny, nz, eta_n, eta_t, inv_q, spin)
+        counts[c, 0] = hits
+        counts[c, 1] = trunc
         _moments_of(v, w, lo, hi, mom, c, with_cos2)
 
 

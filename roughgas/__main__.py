@@ -1,0 +1,60 @@
+"""Command line: `python -m roughgas dsmc ...` (more subcommands come with scenes).
+
+Bad arguments print a message naming the parameter and exit with code 2.
+"""
+
+import argparse
+import json
+import sys
+
+
+def _dsmc_parser(sub):
+    p = sub.add_parser("dsmc", help="run a homogeneous DSMC of rough spheres",
+                       description="DSMC of rough inelastic spheres; averages over tau in [discard, tau].")  # fmt: skip
+    p.add_argument("--eps-n", type=float, required=True, help="normal restitution, in [0, 1]")
+    p.add_argument("--eps-t", type=float, required=True, help="tangential restitution, in [-1, 1]")
+    p.add_argument("--q", type=float, default=0.4, help="I = q m a^2, q > 0 (default 0.4)")
+    p.add_argument("--particles", type=int, default=200_000, help="number of particles (default 2e5)")
+    p.add_argument("--tau", type=float, required=True, help="final time in collisions per particle")
+    p.add_argument("--discard", type=float, default=0.0, help="transient left out of the averages")
+    p.add_argument("--seed", type=int, default=0, help="random seed (one seed gives the same run)")
+    p.add_argument("--r0", type=float, default=1.0, help="initial R/T (default 1)")
+    p.add_argument("--omega-zero", action="store_true", help="start with omega = 0 (r0 = 0)")
+    p.add_argument("--step", type=float, default=0.5,
+                   help="tau per sweep, in (0, 2] (default 0.5); halve it to check the step bias")  # fmt: skip
+    p.add_argument("--backend", default="auto", choices=["auto", "numba", "numpy"])
+    p.add_argument("--json", action="store_true", help="print one JSON object on stdout")
+    return p
+
+
+def _run_dsmc(args):
+    from .dsmc import simulate
+
+    res = simulate(args.eps_n, args.eps_t, args.q, particles=args.particles, tau=args.tau,
+                   discard=args.discard, seed=args.seed, r0=args.r0, omega_zero=args.omega_zero,
+                   step=args.step, backend=args.backend)  # fmt: skip
+    out = res.as_dict()
+    if args.json:
+        print(json.dumps(out))
+    else:
+        for k in ("r", "r_err", "cos2", "cos2_err", "collisions", "collisions_per_particle", "tau",
+                  "sweeps", "wall_s", "backend", "particles", "seed"):  # fmt: skip
+            print(f"{k:>24}: {out[k]}")
+    return 0
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(prog="python -m roughgas", description=__doc__)
+    sub = parser.add_subparsers(dest="command", required=True)
+    _dsmc_parser(sub)
+    args = parser.parse_args(argv)
+    try:
+        if args.command == "dsmc":
+            return _run_dsmc(args)
+    except ValueError as exc:
+        parser.exit(2, f"{parser.prog} {args.command}: error: {exc}\n")
+    return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())
