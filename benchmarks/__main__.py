@@ -6,7 +6,7 @@ from pathlib import Path
 
 import numpy as np
 
-from benchmarks import formulas
+from benchmarks import dsmc, formulas
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -15,6 +15,8 @@ def main():
     sections = []
     print("formula backends ...", file=sys.stderr)
     sections.append(formulas.markdown(*formulas.run()))
+    print("dsmc throughput ...", file=sys.stderr)
+    sections.append(dsmc.markdown(dsmc.run(quick="--quick" in sys.argv)))
     head = [
         "# Benchmarks",
         "",

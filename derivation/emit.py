@@ -246,6 +246,7 @@ def write(out_dir, files=None):
         fd, tmp = tempfile.mkstemp(dir=out, prefix=f".{rel_path}.")
         with os.fdopen(fd, "w") as fh:
             fh.write(text)
+        os.chmod(tmp, 0o644)
         staged.append((tmp, out / rel_path))
     for tmp, dest in staged:
         os.replace(tmp, dest)

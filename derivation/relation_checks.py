@@ -208,9 +208,16 @@ def _form_rows(coeffs, form):
         note = "Rates computed directly from the collision rule to first order in b, against the printed form"
         note += f" with the derived coefficients. {checks}."
         rows.append(
-            {"id": rid, "kind": "relation", "paper": sp.sstr(printed), "derived": sp.sstr(derived),
-             "match": ok, "difference": sp.sstr(diff), "note": note}
-        )  # fmt: skip
+            {
+                "id": rid,
+                "kind": "relation",
+                "paper": sp.sstr(printed),
+                "derived": sp.sstr(derived),
+                "match": ok,
+                "difference": sp.sstr(diff),
+                "note": note,
+            }
+        )
     return rows
 
 

@@ -134,17 +134,28 @@ def _riccati_check(rows):
     c = {rel.COEFF_SYMBOLS[k]: float(v.subs(sub)) for k, v in coeffs.items()}
     r_inf = float(rel.r_inf().subs(c))
     a = {k: float(v.subs(c).subs(rel.r, r_inf)) for k, v in rel.riccati().items()}
-    sol = solve_ivp(lambda t, y: -a["a0"] - a["a1"] * y - a["a2"] * y**2, (0, 40), [0.0],
-                    rtol=1e-12, atol=1e-15, dense_output=True)  # fmt: skip
+    sol = solve_ivp(
+        lambda t, y: -a["a0"] - a["a1"] * y - a["a2"] * y**2,
+        (0, 40),
+        [0.0],
+        rtol=1e-12,
+        atol=1e-15,
+        dense_output=True,
+    )
     x_inf = sol.sol(40.0)[0]
     d1, d2 = (abs(sol.sol(t)[0] - x_inf) for t in (4.0, 8.0))
     rate = float(np.log(d1 / d2) / 4.0)
     D = float(np.sqrt(a["a1"] ** 2 - 4 * a["a0"] * a["a2"]))
     for row in rows:
         if row["id"] == "eq:rel_time":
-            row["numeric_check"] = {"eps_n": point[0], "eps_t": point[1], "q": point[2],
-                                    "measured_decay_rate": rate, "2/tau_rel_derived": D,
-                                    "2/tau_rel_printed": 4 / D}  # fmt: skip
+            row["numeric_check"] = {
+                "eps_n": point[0],
+                "eps_t": point[1],
+                "q": point[2],
+                "measured_decay_rate": rate,
+                "2/tau_rel_derived": D,
+                "2/tau_rel_printed": 4 / D,
+            }
 
 
 def build():
@@ -162,6 +173,7 @@ def _atomic_write(path, text):
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.")
     with os.fdopen(fd, "w") as fh:
         fh.write(text)
+    os.chmod(tmp, 0o644)
     os.replace(tmp, path)
 
 

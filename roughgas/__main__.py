@@ -9,8 +9,11 @@ import sys
 
 
 def _dsmc_parser(sub):
-    p = sub.add_parser("dsmc", help="run a homogeneous DSMC of rough spheres",
-                       description="DSMC of rough inelastic spheres; averages over tau in [discard, tau].")  # fmt: skip
+    p = sub.add_parser(
+        "dsmc",
+        help="run a homogeneous DSMC of rough spheres",
+        description="DSMC of rough inelastic spheres; averages over tau in [discard, tau].",
+    )
     p.add_argument("--eps-n", type=float, required=True, help="normal restitution, in [0, 1]")
     p.add_argument("--eps-t", type=float, required=True, help="tangential restitution, in [-1, 1]")
     p.add_argument("--q", type=float, default=0.4, help="I = q m a^2, q > 0 (default 0.4)")
@@ -20,8 +23,12 @@ def _dsmc_parser(sub):
     p.add_argument("--seed", type=int, default=0, help="random seed (one seed gives the same run)")
     p.add_argument("--r0", type=float, default=1.0, help="initial R/T (default 1)")
     p.add_argument("--omega-zero", action="store_true", help="start with omega = 0 (r0 = 0)")
-    p.add_argument("--step", type=float, default=0.5,
-                   help="tau per sweep, in (0, 2] (default 0.5); halve it to check the step bias")  # fmt: skip
+    p.add_argument(
+        "--step",
+        type=float,
+        default=0.5,
+        help="tau per sweep, in (0, 2] (default 0.5); halve it to check the step bias",
+    )
     p.add_argument("--backend", default="auto", choices=["auto", "numba", "numpy"])
     p.add_argument("--json", action="store_true", help="print one JSON object on stdout")
     return p
@@ -30,15 +37,40 @@ def _dsmc_parser(sub):
 def _run_dsmc(args):
     from .dsmc import simulate
 
-    res = simulate(args.eps_n, args.eps_t, args.q, particles=args.particles, tau=args.tau,
-                   discard=args.discard, seed=args.seed, r0=args.r0, omega_zero=args.omega_zero,
-                   step=args.step, backend=args.backend)  # fmt: skip
+    res = simulate(
+        args.eps_n,
+        args.eps_t,
+        args.q,
+        particles=args.particles,
+        tau=args.tau,
+        discard=args.discard,
+        seed=args.seed,
+        r0=args.r0,
+        omega_zero=args.omega_zero,
+        step=args.step,
+        backend=args.backend,
+    )
     out = res.as_dict()
+    import resource
+
+    out["peak_rss_mb"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
     if args.json:
         print(json.dumps(out))
     else:
-        for k in ("r", "r_err", "cos2", "cos2_err", "collisions", "collisions_per_particle", "tau",
-                  "sweeps", "wall_s", "backend", "particles", "seed"):  # fmt: skip
+        for k in (
+            "r",
+            "r_err",
+            "cos2",
+            "cos2_err",
+            "collisions",
+            "collisions_per_particle",
+            "tau",
+            "sweeps",
+            "wall_s",
+            "backend",
+            "particles",
+            "seed",
+        ):
             print(f"{k:>24}: {out[k]}")
     return 0
 

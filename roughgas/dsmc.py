@@ -86,7 +86,11 @@ def histograms(v, w, bins=20):
     n = len(sv)
     lo_v, hi_v = np.partition(sv, [n // 3, (2 * n) // 3])[[n // 3, (2 * n) // 3]]
     lo_w, hi_w = np.partition(sw, [n // 3, (2 * n) // 3])[[n // 3, (2 * n) // 3]]
-    classes = {"all": np.ones(n, bool), "fast": (sv >= hi_v) & (sw >= hi_w), "slow": (sv <= lo_v) & (sw <= lo_w)}
+    classes = {
+        "all": np.ones(n, bool),
+        "fast": (sv >= hi_v) & (sw >= hi_w),
+        "slow": (sv <= lo_v) & (sw <= lo_w),
+    }
     edges = np.linspace(0.0, 1.0, bins + 1)
     out = {"edges": edges}
     for k, m in classes.items():
@@ -116,9 +120,25 @@ def initial_state(rng, particles, q, r0=1.0, omega_zero=False):
     return v, w
 
 
-def simulate(eps_n, eps_t, q, *, particles, tau, discard=0.0, seed=0, r0=1.0, omega_zero=False,
-             observe=("r", "cos2"), series=False, histogram=False, step=0.5, nbatch=10,
-             backend="auto", progress=None):  # fmt: skip
+def simulate(
+    eps_n,
+    eps_t,
+    q,
+    *,
+    particles,
+    tau,
+    discard=0.0,
+    seed=0,
+    r0=1.0,
+    omega_zero=False,
+    observe=("r", "cos2"),
+    series=False,
+    histogram=False,
+    step=0.5,
+    nbatch=10,
+    backend="auto",
+    progress=None,
+):
     """Run the DSMC to tau (collisions per particle) and average over [discard, tau].
 
     observe: which steady means to compute ('r', 'cos2'); series: record tau, T, R, r, cos2 every
@@ -199,9 +219,26 @@ def simulate(eps_n, eps_t, q, *, particles, tau, discard=0.0, seed=0, r0=1.0, om
     if series:
         rec = {k: np.asarray(val) for k, val in rec.items()}
     return DSMCResult(
-        eps_n=eps_n, eps_t=eps_t, q=q, particles=particles, seed=seed, tau=t, discard=discard,
-        r=r_m, r_err=r_e, cos2=c_m, cos2_err=c_e, collisions=collisions,
-        collisions_per_particle=2.0 * collisions / n, sweeps=sweeps, wall_s=wall, backend=eng.name,
-        step=step, truncated_pairs=truncated, batches=max(nb, nb2),
-        log_T=log_T + math.log(T_sim), series=rec, histograms=hist,
-    )  # fmt: skip
+        eps_n=eps_n,
+        eps_t=eps_t,
+        q=q,
+        particles=particles,
+        seed=seed,
+        tau=t,
+        discard=discard,
+        r=r_m,
+        r_err=r_e,
+        cos2=c_m,
+        cos2_err=c_e,
+        collisions=collisions,
+        collisions_per_particle=2.0 * collisions / n,
+        sweeps=sweeps,
+        wall_s=wall,
+        backend=eng.name,
+        step=step,
+        truncated_pairs=truncated,
+        batches=max(nb, nb2),
+        log_T=log_T + math.log(T_sim),
+        series=rec,
+        histograms=hist,
+    )

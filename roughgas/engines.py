@@ -37,15 +37,18 @@ class NumbaEngine:
 
     name = "numba"
 
+    _warm = False
+
     def __init__(self, v, w, seed, eps_n, eps_t, q, spin):
+        if not NumbaEngine._warm:
+            kernels.warm()
+            NumbaEngine._warm = True
         self.v, self.w = v, w
         self._bv, self._bw = np.empty_like(v), np.empty_like(w)
         n = v.shape[0]
         self.ncell = (n + kernels.CELL - 1) // kernels.CELL
         self.block = kernels.CELL // 2
         self.nblocks = n // self.block
-        self._radius = np.empty(self.ncell)
-        self._centre = np.empty((self.ncell, 3))
         self._counts = np.zeros((self.ncell, 2), dtype=np.int64)
         self._mom = np.empty((self.ncell, 7))
         self._rng = np.random.default_rng(seed)
@@ -58,13 +61,35 @@ class NumbaEngine:
     def sweep(self, shift, sv, sw, rate, with_cos2):
         """Mix and collide; returns (collisions, truncations, moments after the sweep)."""
         order = self._rng.permutation(self.nblocks).astype(np.int64)
-        kernels.mix_cells(self.v, self.w, self._bv, self._bw, order, self.block, self._key(),
-                          np.ascontiguousarray(shift, dtype=float), sv, sw, self._radius, self._centre)  # fmt: skip
+        kernels.mix_cells(
+            self.v,
+            self.w,
+            self._bv,
+            self._bw,
+            order,
+            self.block,
+            self._key(),
+            np.ascontiguousarray(shift, dtype=float),
+            sv,
+            sw,
+            self.ncell,
+        )
         self.v, self._bv = self._bv, self.v
         self.w, self._bw = self._bw, self.w
-        kernels.collide_cells(self.v, self.w, self._key(), rate, MARGIN, self._radius, self._centre,
-                              self.eta_n, self.eta_t, self.inv_q, self.spin, self._counts, self._mom,
-                              with_cos2)  # fmt: skip
+        kernels.collide_cells(
+            self.v,
+            self.w,
+            self._key(),
+            rate,
+            MARGIN,
+            self.eta_n,
+            self.eta_t,
+            self.inv_q,
+            self.spin,
+            self._counts,
+            self._mom,
+            with_cos2,
+        )
         hits, trunc = self._counts.sum(axis=0)
         return int(hits), int(trunc), self._mom.sum(axis=0)
 
@@ -142,8 +167,9 @@ class NumpyEngine:
                 continue
             ia, ja = i[acc], j[acc]
             n = sample_normals(rng, dv[acc] / s[acc][:, None])
-            v1, v2, w1, w2 = collide(self.v[ia], self.v[ja], self.w[ia], self.w[ja], n,
-                                     self.eps_n, self.eps_t, self.q)  # fmt: skip
+            v1, v2, w1, w2 = collide(
+                self.v[ia], self.v[ja], self.w[ia], self.w[ja], n, self.eps_n, self.eps_t, self.q
+            )
             self.v[ia], self.v[ja] = v1, v2
             if self.spin:
                 self.w[ia], self.w[ja] = w1, w2

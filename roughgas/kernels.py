@@ -38,13 +38,11 @@ def stream(key, index):
 
 
 @njit(parallel=True, cache=True)
-def mix_cells(v, w, out_v, out_w, order, block, key, shift, sv, sw, cellmax, centre):
+def mix_cells(v, w, out_v, out_w, order, block, key, shift, sv, sw, ncell):
     """One pass per destination cell: gather its half-cell blocks (order[b] is the source block of
     destination block b; rows past the last full block stay in place), rescale v <- (v - shift) sv,
-    w <- w sw, Fisher-Yates shuffle the cell in cache, and store the cell's radius
-    max |v - <v>_cell| (cellmax) and mean velocity (centre): 2 x radius bounds every |v_ij| in it."""
+    w <- w sw, and Fisher-Yates shuffle the cell in cache."""
     n = v.shape[0]
-    ncell = cellmax.shape[0]
     full = order.shape[0] * block
     for c in prange(ncell):
         lo, hi = c * CELL, min((c + 1) * CELL, n)
@@ -64,21 +62,6 @@ def mix_cells(v, w, out_v, out_w, order, block, key, shift, sv, sw, cellmax, cen
                 t = out_w[i, k]
                 out_w[i, k] = out_w[j, k]
                 out_w[j, k] = t
-        m0 = m1 = m2 = 0.0
-        for i in range(lo, hi):
-            m0 += out_v[i, 0]
-            m1 += out_v[i, 1]
-            m2 += out_v[i, 2]
-        inv = 1.0 / (hi - lo)
-        m0, m1, m2 = m0 * inv, m1 * inv, m2 * inv
-        best = 0.0
-        for i in range(lo, hi):
-            d0, d1, d2 = out_v[i, 0] - m0, out_v[i, 1] - m1, out_v[i, 2] - m2
-            sq = d0 * d0 + d1 * d1 + d2 * d2
-            if sq > best:
-                best = sq
-        centre[c, 0], centre[c, 1], centre[c, 2] = m0, m1, m2
-        cellmax[c] = np.sqrt(best)
 
 
 @njit(inline="always")
@@ -111,12 +94,13 @@ def _collide(v, w, i, j, nx, ny, nz, eta_n, eta_t, inv_q, spin):
 
 
 @njit(parallel=True, cache=True)
-def collide_cells(v, w, key, rate, margin, cellmax, centre, eta_n, eta_t, inv_q, spin, counts, mom,
-                  with_cos2):  # fmt: skip
+def collide_cells(v, w, key, rate, margin, eta_n, eta_t, inv_q, spin, counts, mom, with_cos2):
     """Bird's no-time-counter scheme inside each cell, candidates processed sequentially.
 
-    Cell c draws K_c = rate M_c U_c candidate pairs (i != j uniform in the cell, fractional part
-    by a Bernoulli draw), U_c = 2 (1 + margin) radius_c, and accepts one with probability
+    A sequential pass first measures the cell's velocity radius max |v - <v>_cell| (and brings
+    the cell into cache).  Cell c then draws K_c = rate M_c U_c candidate pairs (i != j uniform
+    in the cell, fractional part by a Bernoulli draw), U_c = 2 (1 + margin) radius_c, a true
+    bound on every |v_ij| in the cell, and accepts one with probability
     |v_ij| / U_c (n ~ max(0, -n.v_ij)).  K_c proportional to U_c keeps one common time step.
     A particle may collide several times per sweep (no disjoint-pairing bias).  Acceptances
     above 1 (a collision pushed a speed past the bound) are counted in counts[c, 1].
@@ -129,14 +113,29 @@ def collide_cells(v, w, key, rate, margin, cellmax, centre, eta_n, eta_t, inv_q,
         st = stream(key, c)
         hits = 0
         trunc = 0
-        if m >= 2 and cellmax[c] > 0.0:
-            u_c = 2.0 * (1.0 + margin) * cellmax[c]
+        m0 = m1 = m2 = wsum = 0.0
+        for i in range(lo, hi):
+            m0 += v[i, 0]
+            m1 += v[i, 1]
+            m2 += v[i, 2]
+            wsum += w[i, 0] + w[i, 1] + w[i, 2]  # touch w: the candidates below read it at random
+        inv = 1.0 / max(m, 1)
+        m0, m1, m2 = m0 * inv, m1 * inv, m2 * inv
+        best = 0.0 * wsum
+        for i in range(lo, hi):
+            d0, d1, d2 = v[i, 0] - m0, v[i, 1] - m1, v[i, 2] - m2
+            sq = d0 * d0 + d1 * d1 + d2 * d2
+            if sq > best:
+                best = sq
+        radius = np.sqrt(best)
+        if m >= 2 and radius > 0.0:
+            u_c = 2.0 * (1.0 + margin) * radius
             kc = rate * m * u_c
             k = int(kc)
             st, u = _next(st)
             if u < kc - k:
                 k += 1
-            inv_u = 1.0 / u_c
+            u2c = u_c * u_c
             for _ in range(k):
                 st, u = _next(st)
                 i = lo + int(u * m)
@@ -145,29 +144,34 @@ def collide_cells(v, w, key, rate, margin, cellmax, centre, eta_n, eta_t, inv_q,
                 if j >= i:
                     j += 1
                 d0, d1, d2 = v[i, 0] - v[j, 0], v[i, 1] - v[j, 1], v[i, 2] - v[j, 2]
-                s = np.sqrt(d0 * d0 + d1 * d1 + d2 * d2)
-                p = s * inv_u
-                if p > 1.0:
+                s2 = d0 * d0 + d1 * d1 + d2 * d2
+                if s2 > u2c:
                     trunc += 1
                 st, u = _next(st)
-                if u >= p or s == 0.0:
+                if u * u * u2c >= s2 or s2 == 0.0:  # accept with probability |v_ij| / U_c
                     continue
                 hits += 1
+                s = np.sqrt(s2)
                 ex, ey, ez = d0 / s, d1 / s, d2 / s
                 sg = 1.0 if ez >= 0.0 else -1.0
                 aa = -1.0 / (sg + ez)
                 bb = ex * ey * aa
                 b1x, b1y, b1z = 1.0 + sg * ex * ex * aa, sg * bb, -sg * ex
                 b2x, b2y, b2z = bb, sg + ey * ey * aa, -ey
-                st, u1 = _next(st)
-                st, u2 = _next(st)
-                c_ = -np.sqrt(u1)  # n.e = -sqrt(u): density ~ |cos| on the approaching hemisphere
-                s_ = np.sqrt(1.0 - u1)
-                ph = 2.0 * np.pi * u2
-                cp, sp_ = s_ * np.cos(ph), s_ * np.sin(ph)
-                nx = c_ * ex + cp * b1x + sp_ * b2x
-                ny = c_ * ey + cp * b1y + sp_ * b2y
-                nz = c_ * ez + cp * b1z + sp_ * b2z
+                # (x, y) uniform in the unit disk: rho = x^2 + y^2 is uniform and independent of
+                # the angle, so n.e = -sqrt(rho) has density ~ |cos| and the azimuth is uniform.
+                rho = 2.0
+                x = y = 0.0
+                while rho >= 1.0 or rho == 0.0:
+                    st, x = _next(st)
+                    st, y = _next(st)
+                    x, y = 2.0 * x - 1.0, 2.0 * y - 1.0
+                    rho = x * x + y * y
+                c_ = -np.sqrt(rho)
+                f_ = np.sqrt((1.0 - rho) / rho)
+                nx = c_ * ex + f_ * (x * b1x + y * b2x)
+                ny = c_ * ey + f_ * (x * b1y + y * b2y)
+                nz = c_ * ez + f_ * (x * b1z + y * b2z)
                 _collide(v, w, i, j, nx, ny, nz, eta_n, eta_t, inv_q, spin)
         counts[c, 0] = hits
         counts[c, 1] = trunc
@@ -204,3 +208,16 @@ def cell_moments(v, w, out, with_cos2):
     n = v.shape[0]
     for c in prange(out.shape[0]):
         _moments_of(v, w, c * CELL, min((c + 1) * CELL, n), out, c, with_cos2)
+
+
+def warm():
+    """Load (or compile) every kernel once on a tiny gas, outside any timed region."""
+    v = np.random.default_rng(0).normal(size=(8, 3))
+    w = np.zeros((8, 3))
+    out_v, out_w = np.empty_like(v), np.empty_like(w)
+    counts, mom = np.zeros((1, 2), dtype=np.int64), np.empty((1, 7))
+    mix_cells(
+        v, w, out_v, out_w, np.zeros(0, dtype=np.int64), CELL // 2, np.uint64(1), np.zeros(3), 1.0, 1.0, 1
+    )
+    collide_cells(out_v, out_w, np.uint64(2), 0.1, 0.05, 0.9, 0.1, 2.5, True, counts, mom, True)
+    cell_moments(out_v, out_w, mom, True)

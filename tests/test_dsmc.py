@@ -60,16 +60,21 @@ def test_elastic_rough_gas_equilibrates():
 
 
 def test_haff_cooling_of_smooth_spheres():
-    """eps_t = 1, eps_n = 0.98: d ln T/dtau = -(1 - eps_n^2)/3 (energy balance, eq. 12 with eta_t = 0);
-    any step bias is far below the seed-to-seed error here (measured in reports/dsmc-validation.md)."""
+    """eps_t = 1: d ln T/dtau = -(1 - eps_n^2)/3 (1 + 3 a2/16), the Haff rate with the Sonine
+    correction a2 = 16 (1 - e)(1 - 2 e^2)/(81 - 17 e + 30 e^2 (1 - e)) of van Noije and Ernst (1998).
+    At eps_n = 0.9 the correction (-0.27 %) is resolved; tolerance Z seed-to-seed standard errors."""
+    e = 0.9
+    a2 = 16 * (1 - e) * (1 - 2 * e**2) / (81 - 17 * e + 30 * e**2 * (1 - e))
+    haff = -(1 - e**2) / 3 * (1 + 3 * a2 / 16)
     slopes = []
-    for seed in range(4):
-        res = dsmc.simulate(0.98, 1.0, 0.4, particles=50_000, tau=20, seed=seed, series=True,
-                            observe=("T",))  # fmt: skip
+    for seed in range(6):
+        res = dsmc.simulate(e, 1.0, 0.4, particles=100_000, tau=10, seed=seed, series=True, observe=("T",))
         s = res.series
-        slopes.append(np.polyfit(s["tau"], np.log(s["T"]), 1)[0])
+        keep = s["tau"] > 2.0  # let a2 build up from the Maxwellian start
+        slopes.append(np.polyfit(s["tau"][keep], np.log(s["T"][keep]), 1)[0])
     mean, err = np.mean(slopes), np.std(slopes, ddof=1) / math.sqrt(len(slopes))
-    assert abs(mean + (1 - 0.98**2) / 3) < Z * err + 2e-4
+    assert abs(mean - haff) < Z * err, (mean, err, haff)
+    assert abs(mean - haff) < 0.003 * abs(haff)
 
 
 def test_r_inf_close_to_eq93():
@@ -89,10 +94,14 @@ def test_same_seed_same_run():
 def test_numba_and_numpy_agree_statistically():
     out = {}
     for backend in ("numba", "numpy"):
-        vals = [dsmc.simulate(0.8, 0.0, 0.4, particles=40_000, tau=12, discard=6, seed=s,
-                              backend=backend) for s in range(4)]  # fmt: skip
-        out[backend] = [(np.mean([getattr(v, k) for v in vals]),
-                         np.std([getattr(v, k) for v in vals], ddof=1) / 2) for k in ("r", "cos2")]  # fmt: skip
+        vals = [
+            dsmc.simulate(0.8, 0.0, 0.4, particles=40_000, tau=12, discard=6, seed=s, backend=backend)
+            for s in range(4)
+        ]
+        out[backend] = [
+            (np.mean([getattr(v, k) for v in vals]), np.std([getattr(v, k) for v in vals], ddof=1) / 2)
+            for k in ("r", "cos2")
+        ]
     for (m1, e1), (m2, e2) in zip(out["numba"], out["numpy"]):
         assert abs(m1 - m2) < Z * math.hypot(e1, e2)
 
@@ -120,10 +129,16 @@ def test_histogram_classes():
 
 @pytest.mark.parametrize(
     "kwargs,match",
-    [({"particles": 1}, "particles"), ({"tau": -1.0}, "tau"), ({"discard": 5.0, "tau": 2.0}, "discard"),
-     ({"step": 0.0}, "step"), ({"observe": ("x",)}, "observe"), ({"r0": -1.0}, "r0"),
-     ({"backend": "gpu"}, "backend")],
-)  # fmt: skip
+    [
+        ({"particles": 1}, "particles"),
+        ({"tau": -1.0}, "tau"),
+        ({"discard": 5.0, "tau": 2.0}, "discard"),
+        ({"step": 0.0}, "step"),
+        ({"observe": ("x",)}, "observe"),
+        ({"r0": -1.0}, "r0"),
+        ({"backend": "gpu"}, "backend"),
+    ],
+)
 def test_bad_input(kwargs, match):
     args = {"particles": 1000, "tau": 1.0, **kwargs}
     with pytest.raises(ValueError, match=match):
