@@ -45,6 +45,10 @@ format: $(STAMP)
 validate: $(STAMP)
 	$(BIN)/python -m pytest -m validate -q; rc=$$?; [ $$rc -eq 0 ] || [ $$rc -eq 5 ]
 
+## stability: every public numeric function against mpmath, reports/stability.md
+stability: $(STAMP)
+	$(BIN)/python -m derivation stability
+
 ## bench: benchmarks, reports/bench.md
 bench: $(STAMP)
 	$(BIN)/python -m benchmarks

@@ -2,8 +2,9 @@
 
 emit     write generated/ from the derivation (default)
 compare  write reports/comparison.md and reports/comparison.json
-check    exit 1 if the committed generated/ differs from a fresh regeneration
-all      emit, then compare
+check      exit 1 if the committed generated/ differs from a fresh regeneration
+all        emit, then compare
+stability  every public numeric function against mpmath: reports/stability.md
 """
 
 import argparse
@@ -18,7 +19,9 @@ def main(argv=None):
     p = argparse.ArgumentParser(
         prog="python -m derivation", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
     )
-    p.add_argument("command", nargs="?", default="emit", choices=["emit", "compare", "check", "all"])
+    p.add_argument(
+        "command", nargs="?", default="emit", choices=["emit", "compare", "check", "all", "stability"]
+    )
     p.add_argument("--out", type=Path, default=None, help="output folder (default generated/ or reports/)")
     args = p.parse_args(argv)
     t0 = time.perf_counter()
@@ -39,6 +42,12 @@ def main(argv=None):
             f" ({time.perf_counter() - t0:.1f} s)",
             file=sys.stderr,
         )
+    if args.command == "stability":
+        from . import stability
+
+        out = args.out or ROOT / "reports"
+        stability.run(out)
+        print(f"wrote stability.md/.json to {out} ({time.perf_counter() - t0:.1f} s)", file=sys.stderr)
     if args.command == "check":
         from . import emit
 

@@ -15,6 +15,7 @@ import sympy as sp
 from sympy.printing.numpy import NumPyPrinter
 
 from . import relations as rel
+from . import scaling as sc
 from .evolution import COEFFICIENT_NAMES, derive
 from .model import R, T, a, b, eps_n, eta_n, eta_t, m, q
 
@@ -206,8 +207,94 @@ def formulas_source():
             {"K0": rel.smooth_limit_exact()},
             "The same limit of the exact fixed point of eqs. (88) = (92) = 0.",
         ),
-    ]
+    ] + _scaled_parts()
     return _header() + "\nimport numpy\n\n\n" + "\n\n".join(parts)
+
+
+def _scaled_parts():
+    """Forms that stay accurate at the singular edges (derivation/scaling.py)."""
+    forms = sc.coefficient_forms()
+    rel_s = sc.scaled_relations()
+    cargs = [
+        sc.UNSCALED["A"],
+        sc.UNSCALED["C"],
+        sc.UNSCALED["A0"],
+        sc.UNSCALED["A1"],
+        sc.Bh,
+        sc.B0h,
+        sc.B1h,
+        sc.C0h,
+    ]
+    return [
+        emit_function(
+            "coefficient_forms",
+            [sc.eta_n_bar, eta_t, sc.eta_t_bar, sc.y_bar, q],
+            {k: forms[k] for k in sc.SCALED_NAMES},
+            "A, C, A0, A1 and Bh = B/eta_t^2, B0h, B1h, C0h (eqs. 13, 15-18) from exact"
+            " complements eta_n_bar = 1 - eta_n, eta_t_bar = 1 - eta_t, y_bar = 1 - eta_t/q.",
+            prelude={sc.y: eta_t / q},
+        ),
+        emit_function(
+            "two_c_minus_a",
+            [sc.eta_n_bar, eta_t, q],
+            {"value": forms["2C-A"]},
+            "2C - A as one polynomial (exact where a2 = (C - B r)/2 -> 0).",
+            prelude={sc.y: eta_t / q},
+        ),
+        emit_function(
+            "a2_on_root",
+            [sc.T2, sc.Bh, sc.Q],
+            {"a2": rel_s["a2_root"]},
+            "a2 of eq. (97a) at r = r_inf^(0), (2C - A - Bh Q)/2 (eq. 95), no cancellation.",
+        ),
+        emit_function(
+            "unscaled",
+            [eta_t, sc.Bh, sc.B0h, sc.B1h, sc.C0h],
+            {
+                "B": sc.Bh * eta_t**2,
+                "B0": sc.B0h * eta_t**2,
+                "B1": sc.B1h * eta_t**2,
+                "C0": sc.C0h * eta_t**2,
+            },
+            "B, B0, B1, C0 from their scaled forms (Bh = B/eta_t^2, ...).",
+        ),
+        emit_function(
+            "scaled_rates",
+            [rel.x, sc.P, sc.Q, *cargs],
+            {k: rel_s[k] for k in ("dlnT", "dlnR", "dlnr", "dx")},
+            "d ln T, d ln R, d ln r, dx per dtau, eqs. (12), (88), (92), with P = r eta_t^2, Q = eta_t^2/r.",
+        ),
+        emit_function(
+            "x_inf_scaled",
+            [sc.P, sc.Q, *cargs],
+            {"x": rel_s["x_inf"]},
+            "x_inf^(0), eq. (94), at r = r_inf^(0), with P = r eta_t^2, Q = eta_t^2/r.",
+        ),
+        emit_function(
+            "riccati_scaled",
+            [sc.P, sc.Q, *cargs],
+            rel_s["riccati"],
+            "a0, a1, a2 of eq. (97a) with P = r eta_t^2, Q = eta_t^2/r.",
+        ),
+        emit_function(
+            "x_start_scaled",
+            [sc.Bh, sc.C0h],
+            {"x": rel_s["x_start"]},
+            "x(0+) for r(0) = 0, -C0/(20 B), in scaled coefficients.",
+        ),
+        emit_function(
+            "u_scaled",
+            [sc.UNSCALED["A"], sc.UNSCALED["C"], sc.Bh],
+            {"u": rel_s["u"]},
+            "u eta_t^2 with u = (A - C)/(2 B); r_inf^(0) = exp(asinh u), eq. (93).",
+        ),
+        emit_function(
+            "x_nullcline_scaled",
+            [sc.P, sc.Q, sc.UNSCALED["A"], sc.UNSCALED["C"], sc.Bh],
+            {"x": rel_s["x_null"]},
+            "x on the nullcline dr/dtau = 0 of eq. (88), in P, Q.",
+        ),
+    ]
 
 
 def paper_source():

@@ -28,19 +28,29 @@ def _choice(name, value, allowed):
 
 def coefficient_values(eps_n, eps_t, q, *, coefficients="derived", one_minus_eps_t=None):
     """A..B1 from generated/ (derived, eqs. 13, 15-18) or as printed (coefficients='paper')."""
-    return _coefficients_and_smooth(eps_n, eps_t, q, coefficients, one_minus_eps_t)[0]
-
-
-def _coefficients_and_smooth(eps_n, eps_t, q, coefficients, one_minus_eps_t):
-    """(A..B1 broadcast to the input shape, mask of eps_t = 1 exactly), validating once."""
     _choice("coefficients", coefficients, _SOURCES)
-    eta_n, eta_t, qq = generated.check_parameters(eps_n, eps_t, q, one_minus_eps_t)
-    fn = generated.coefficients_eta if coefficients == "derived" else generated.paper_coefficients_eta
-    c = fn(eta_n, eta_t, qq)
-    c = {
-        k: (v if np.shape(v) == eta_n.shape else np.broadcast_to(v, eta_n.shape).copy()) for k, v in c.items()
-    }
-    return c, eta_t == 0.0
+    fn = generated.coefficients if coefficients == "derived" else generated.paper_coefficients
+    return fn(eps_n, eps_t, q, one_minus_eps_t=one_minus_eps_t)
+
+
+def _scaled(eps_n, eps_t, q, coefficients, one_minus_eps_t):
+    """(scaled coefficients A, C, A0, A1, Bh, B0h, B1h, C0h; log eta_t; eps_t = 1 mask)."""
+    _choice("coefficients", coefficients, _SOURCES)
+    c, p = generated.scaled_coefficients(eps_n, eps_t, q, one_minus_eps_t=one_minus_eps_t)
+    if coefficients == "paper":
+        printed = generated.paper_coefficients(eps_n, eps_t, q, one_minus_eps_t=one_minus_eps_t)
+        e2 = np.where(p["smooth"], 1.0, p["eta_t"] ** 2)  # printed B-type coefficients ~ eta_t^2 too
+        c = {
+            "A": printed["A"],
+            "C": printed["C"],
+            "A0": printed["A0"],
+            "A1": printed["A1"],
+            "Bh": printed["B"] / e2,
+            "B0h": printed["B0"] / e2,
+            "B1h": printed["B1"] / e2,
+            "C0h": printed["C0"] / e2,
+        }
+    return c, p["log_eta_t"], p["smooth"]
 
 
 class _Result:
@@ -53,67 +63,112 @@ class _Result:
         return [f.name for f in fields(self)]
 
 
+_LOG_MAX = np.log(np.finfo(float).max)
+
+
 @dataclass(frozen=True)
 class SteadyState(_Result):
-    r: np.ndarray  # R/T
+    log_r: np.ndarray  # ln(R/T); finite for every rough point, +inf at eps_t = 1
     x: np.ndarray  # b T R/(q m^2 a^2), eq. (89)
     cos2: np.ndarray  # <cos^2 theta>_inf
 
+    @property
+    def r(self):
+        """R/T; raises where it exceeds float64 (1 - eps_t below ~1e-154): use log_r there."""
+        lr = np.asarray(self.log_r)
+        big = np.isfinite(lr) & (lr > _LOG_MAX)
+        if np.any(big):
+            raise ValueError(
+                f"r_inf = exp({float(lr[big].ravel()[0]):.6g}) exceeds float64 at some "
+                "parameter points (near-smooth, 1 - eps_t < ~1e-154); use .log_r"
+            )
+        with np.errstate(over="ignore"):
+            return np.exp(lr)[()]
 
-def _exact_fixed_point(c, r0, iterations=60):
-    """Physical root of eqs. (88) = (92) = 0 by Newton in ln r from the linear root r0.
+    def keys(self):
+        return ["r", "log_r", "x", "cos2"]
 
-    x is eliminated with eq. (88): (1 - x/2) = (B + A r)/(r (C + B r)).
-    """
+
+def log_r_inf(c, log_eta_t):
+    """ln r_inf^(0) of eq. (93): r = exp(asinh u), u = u_scaled / eta_t^2, evaluated in logs
+    where |u| is huge (asinh u = sign(u) (ln 2|u| + O(u^-2)))."""
+    uh = generated.u_scaled(c["A"], c["C"], c["Bh"])["u"]
+    zero = uh == 0.0
+    log_abs_u = np.log(np.where(zero, 1.0, np.abs(uh))) - 2.0 * log_eta_t
+    big = log_abs_u > 300.0
+    small = np.sign(uh) * np.exp(np.minimum(log_abs_u, 300.0))
+    lr = np.where(big, np.sign(uh) * (np.log(2.0) + log_abs_u), np.arcsinh(small))
+    return np.where(zero, 0.0, lr)
+
+
+def _pq(log_r, log_eta_t):
+    """P = r eta_t^2 and Q = eta_t^2 / r, finite where r itself is not."""
+    return np.exp(log_r + 2.0 * log_eta_t), np.exp(2.0 * log_eta_t - log_r)
+
+
+def _x_on_riccati_root(c, P, Q):
+    """The stable root of dx/dtau = 0 at fixed r (eqs. 92, 97a): x = -2 a0/(a1 + D), accurate
+    even where x is tiny (no 1 - s cancellation)."""
+    a = generated.riccati_scaled(P, Q, **c)
+    return generated.riccati_solution(a["a0"], a["a1"], a["a2"])["x_inf"]
+
+
+def _exact_fixed_point(c, log_eta_t, lr0, iterations=80):
+    """Physical root of eqs. (88) = (92) = 0: Newton in ln r on dr/dtau = 0, with x at each r the
+    stable root of dx/dtau = 0 (continuous with the linear root; r = 1, x = 0 at the elastic,
+    perfectly rough point)."""
 
     def residual(lr):
-        r = np.exp(lr)
-        s = (c["B"] + c["A"] * r) / (r * (c["C"] + c["B"] * r))
-        x = 2.0 * (1.0 - s)
-        return generated.rhs_rx(r, x, **c)["dx"], x
+        P, Q = _pq(lr, log_eta_t)
+        x = _x_on_riccati_root(c, P, Q)
+        return generated.scaled_rates(x, P, Q, **c)["dlnr"], x
 
-    lr = np.log(r0)
+    lr = np.array(lr0, dtype=float)
     for _ in range(iterations):
         f, _x = residual(lr)
         h = 1e-6 * np.maximum(1.0, np.abs(lr))
         df = (residual(lr + h)[0] - residual(lr - h)[0]) / (2 * h)
-        step = np.where(df != 0, f / np.where(df != 0, df, 1.0), 0.0)
+        ok = df != 0
+        step = np.where(ok, f / np.where(ok, df, 1.0), 0.0)
         lr = lr - np.clip(step, -1.0, 1.0)
-        if np.all(np.abs(step) <= 1e-15 * np.maximum(1.0, np.abs(lr))):
+        if np.all(np.abs(step) <= 4e-16 * np.maximum(1.0, np.abs(lr))):
             break
     f, x = residual(lr)
-    scale = np.abs(generated.rhs_rx(np.exp(lr), 0 * lr, **c)["dx"]) + np.abs(c["A0"]) + 1e-300
-    if not np.all(np.abs(f) <= 1e-10 * np.maximum(scale, 1.0)):
+    scale = np.abs(c["A"]) + np.abs(c["C"]) + 1e-300
+    if not np.all(np.abs(f) <= 1e-9 * scale):
         raise RuntimeError("exact steady state: Newton did not converge at some parameter points")
-    return np.exp(lr), x
+    return lr, x
 
 
 def steady_state(eps_n, eps_t, q, *, method="linear", coefficients="derived", one_minus_eps_t=None):
-    """r_inf, x_inf and <cos^2 theta>_inf, vectorised over broadcast grids.
+    """r_inf (and log_r), x_inf and <cos^2 theta>_inf, vectorised over broadcast grids.
 
     method="linear": the paper's route, eqs. (93)-(96). method="exact": the physical fixed point
     of the full eqs. (88) = (92) = 0 (the root continuous with r = 1, x = 0 at eps_n = 1,
     eps_t = -1), found by Newton from the linear root.  eps_t = 1: r = inf, x = 0, cos2 = 1/3.
+    Evaluated in scaled variables (P = r eta_t^2, Q = eta_t^2/r), so the smooth limit eps_t -> 1
+    keeps its digits down to one_minus_eps_t = 1e-300.
     """
     _choice("method", method, _METHODS)
-    c, smooth = _coefficients_and_smooth(eps_n, eps_t, q, coefficients, one_minus_eps_t)
+    c, le, smooth = _scaled(eps_n, eps_t, q, coefficients, one_minus_eps_t)
     shape = smooth.shape
 
-    def solve(cr):
-        rr = generated.r_inf_linear(cr["A"], cr["B"], cr["C"])["r"]
+    def solve(cr, le_):
+        lr = log_r_inf(cr, le_)
         if method == "exact":
-            return _exact_fixed_point(cr, rr)
-        return rr, generated.x_inf_linear(rr, **cr)["x"]
+            return _exact_fixed_point(cr, le_, lr)
+        P, Q = _pq(lr, le_)
+        return lr, generated.x_inf_scaled(P, Q, **cr)["x"]
 
     if not np.any(smooth):
-        r, x = solve(c)
+        lr, x = solve(c, le)
     else:
-        r, x = np.full(shape, np.inf), np.zeros(shape)
+        lr, x = np.full(shape, np.inf), np.zeros(shape)
         rough = ~smooth
         if np.any(rough):
-            r[rough], x[rough] = solve({k: v[rough] for k, v in c.items()})
+            lr[rough], x[rough] = solve({k: v[rough] for k, v in c.items()}, le[rough])
     cos2 = generated.cos2_of_x(x)["cos2"]
-    return SteadyState(r=np.asarray(r)[()], x=np.asarray(x)[()], cos2=np.asarray(cos2)[()])
+    return SteadyState(log_r=np.asarray(lr)[()], x=np.asarray(x)[()], cos2=np.asarray(cos2)[()])
 
 
 def smooth_limit(eps_n, *, method="linear"):
@@ -131,20 +186,26 @@ class Relaxation(_Result):
     a2: np.ndarray
     tau_rel: np.ndarray  # 2/sqrt(a1^2 - 4 a0 a2): the time in tanh(tau/tau_rel + phi) of eq. (98)
     x_inf: np.ndarray  # stable root of a0 + a1 x + a2 x^2 = 0
-    r_inf: np.ndarray
+    log_r_inf: np.ndarray  # ln r_inf^(0)
 
 
 def relaxation(eps_n, eps_t, q, *, coefficients="derived", one_minus_eps_t=None):
     """a0, a1, a2 of eq. (97a) at r = r_inf^(0), and the relaxation time of the solution eq. (98).
 
     The printed (rel_time), (1/2) sqrt(a1^2 - 4 a0 a2), is a typo: eq. (98) solves eq. (97) with
-    tau_rel = 2/sqrt(a1^2 - 4 a0 a2) (reports/comparison.md, eq:98 and eq:rel_time).
+    tau_rel = 2/sqrt(a1^2 - 4 a0 a2) (reports/comparison.md, eq:98 and eq:rel_time).  Where
+    a0 a2 > 0 the tanh of eq. (98) becomes a coth; tau_rel and x_inf are the same.
     """
-    c, smooth = _coefficients_and_smooth(eps_n, eps_t, q, coefficients, one_minus_eps_t)
+    c, le, smooth = _scaled(eps_n, eps_t, q, coefficients, one_minus_eps_t)
     if np.any(smooth):
         raise ValueError("relaxation: eps_t = 1 (smooth spheres) has no steady state; use eps_t < 1")
-    r = generated.r_inf_linear(c["A"], c["B"], c["C"])["r"]
-    a = generated.riccati(r, **c)
+    lr = log_r_inf(c, le)
+    P, Q = _pq(lr, le)
+    a = generated.riccati_scaled(P, Q, **c)
+    if coefficients == "derived":  # on the root a2 = (2C - A - Bh Q)/2 keeps its digits
+        p = generated.parameters(eps_n, eps_t, q, one_minus_eps_t)
+        t2 = generated.two_c_minus_a(p["eta_n_bar"], p["eta_t"], p["q"])["value"]
+        a["a2"] = generated.a2_on_root(t2, c["Bh"], Q)["a2"]
     sol = generated.riccati_solution(a["a0"], a["a1"], a["a2"])
     return Relaxation(
         a0=a["a0"][()],
@@ -152,7 +213,7 @@ def relaxation(eps_n, eps_t, q, *, coefficients="derived", one_minus_eps_t=None)
         a2=a["a2"][()],
         tau_rel=sol["tau_rel"][()],
         x_inf=sol["x_inf"][()],
-        r_inf=r[()],
+        log_r_inf=np.asarray(lr)[()],
     )
 
 
@@ -199,8 +260,9 @@ def evolve(
     correlations=False is the uncorrelated theory, b = x = 0 (Fig. 9).  r0 = 0 (omega = 0) starts
     on the regular branch of eq. (92): x(0+) = -C0/(20 B), r ~ B tau; cos2_0 is then irrelevant.
     """
-    c = coefficient_values(eps_n, eps_t, q, coefficients=coefficients, one_minus_eps_t=one_minus_eps_t)
-    c = {k: float(_scalar(k, v)) for k, v in c.items()}
+    c, le, smooth = _scaled(eps_n, eps_t, q, coefficients, one_minus_eps_t)
+    c = {k: _scalar(k, v) for k, v in c.items()}
+    le, smooth = _scalar("eps_t", le), bool(np.asarray(smooth))
     r0 = _scalar("r0", r0)
     if not np.isfinite(r0) or r0 < 0:
         raise ValueError(f"r0 must be finite and >= 0; got {r0!r}")
@@ -211,19 +273,19 @@ def evolve(
     if taus.ndim != 1 or not np.all(np.isfinite(taus)) or np.any(taus < 0):
         raise ValueError("tau must be a finite, non-negative scalar or 1-d array")
     order = np.argsort(taus)
-    if r0 == 0.0 and c["B"] == 0.0:
+    if r0 == 0.0 and smooth:
         raise ValueError("r0 = 0 with eps_t = 1: smooth spheres never spin up (R stays 0)")
 
     def rhs(_t, y):
-        r, x = np.exp(y[1]), (y[2] if correlations else 0.0)
-        lr = generated.log_rates(r, x, c["A"], c["B"], c["C"])
-        dx = generated.rhs_rx(r, x, **c)["dx"] if correlations else 0.0
-        return [lr["dlnT"], lr["dlnR"] - lr["dlnT"], dx]
+        x = y[2] if correlations else 0.0
+        P, Q = _pq(y[1], le)
+        rates = generated.scaled_rates(x, P, Q, **c)
+        return [rates["dlnT"], rates["dlnr"], rates["dx"] if correlations else 0.0]
 
-    if r0 == 0.0:  # regular start, eqs. (88), (92) as r -> 0
+    if r0 == 0.0:  # regular start, eqs. (88), (92) as r -> 0: r ~ B tau, x(0+) = -C0/(20 B)
         t_start = min(1e-10, 1e-3 * taus[taus > 0].min()) if np.any(taus > 0) else 1e-10
-        x_start = generated.x_regular_start(**c)["x"] if correlations else 0.0
-        y0 = [-c["A"] * t_start, np.log(c["B"] * t_start), float(x_start)]
+        x_start = generated.x_start_scaled(c["Bh"], c["C0h"])["x"] if correlations else 0.0
+        y0 = [-c["A"] * t_start, np.log(c["Bh"]) + 2.0 * le + np.log(t_start), float(x_start)]
     else:
         t_start = 0.0
         y0 = [0.0, np.log(r0), (5.0 / 6.0) * (cos2_0 - 1.0 / 3.0) if correlations else 0.0]

@@ -1,0 +1,291 @@
+"""`make stability`: every public numeric function against mpmath over the hard cases.
+
+Writes reports/stability.md (+ .json).  Tolerances: rtol 1e-12 unless stated per function.
+"""
+
+import json
+import math
+from pathlib import Path
+
+import mpmath as mp
+import numpy as np
+import sympy as sp
+
+from . import reference as ref
+from . import scaling as sc
+
+RTOL = 1e-12
+TINY = float(np.finfo(float).tiny)  # below: subnormal or zero, relative digits undefined
+
+
+def cases():
+    """(category, label, eps_n, eps_t, q, one_minus_eps_t)."""
+    out = []
+    for d in (1e-1, 1e-3, 1e-6, 1e-9, 1e-12, 1e-15):
+        out.append(("eps_t -> 1 (float eps_t)", f"1-eps_t={d:g}", 0.9, 1.0 - d, 0.4, None))
+    for d in (1e-20, 1e-50, 1e-100, 1e-154, 1e-200, 1e-300):
+        out.append(("eps_t -> 1 (one_minus_eps_t)", f"1-eps_t={d:g}", 0.9, None, 0.4, d))
+    for e in (-1.0, -1.0 + 1e-12, -0.999, 0.0):
+        out.append(("eps_t -> -1, eps_t = 0", f"eps_t={e!r}", 0.9, e, 0.4, None))
+    for en in (0.0, 1e-12, 1 - 1e-6, 1 - 1e-12, 1.0):
+        out.append(("eps_n -> 0, 1", f"eps_n={en!r}", en, 0.5, 0.4, None))
+    for en, d, qq in (
+        (1.0, 1e-6, 0.4),
+        (1.0, 1e-6, 2.0),
+        (1 - 1e-9, 1e-9, 0.4),
+        (1.0, 1e-100, 0.4),
+        (1.0, 1e-100, 2.0),
+        (1 - 1e-12, 1e-200, 0.4),
+    ):
+        label = f"eps_n={en!r}, 1-eps_t={d:g}, q={qq:g}"
+        out.append(("eps_n -> 1 with eps_t -> 1", label, en, None, qq, d))
+    for qq in (1e-6, 1e-3, 1e3, 1e6):
+        out.append(("extreme q", f"q={qq:g}", 0.9, 0.5, qq, None))
+        out.append(("extreme q", f"q={qq:g}, eps_t=-1", 0.9, -1.0, qq, None))
+        out.append(("extreme q", f"q={qq:g}, 1-eps_t=1e-30", 0.9, None, qq, 1e-30))
+    return out
+
+
+def _rel(got, want):
+    want = mp.mpf(want)
+    if abs(want) < TINY:
+        return None  # underflow territory, reported separately
+    return float(abs(mp.mpf(float(got)) - want) / abs(want))
+
+
+def _max(vals):
+    vals = [v for v in vals if v is not None]
+    return max(vals) if vals else 0.0
+
+
+def evaluate(case):
+    """{function: (max rel error, note)} for one hard case."""
+    import generated
+    from roughgas import theory
+
+    _, _, en, et, qq, omt = case
+    out = {}
+    c = generated.coefficients(en, et, qq, one_minus_eps_t=omt)
+    cr = ref.coefficients(en, et, qq, omt)
+    errs = {k: _rel(c[k], cr[k]) for k in c}
+    under = sorted(k for k, v in errs.items() if v is None)
+    out["coefficients"] = (_max(errs.values()), f"underflow: {', '.join(under)}" if under else "")
+    cs, _p = generated.scaled_coefficients(en, et, qq, one_minus_eps_t=omt)
+    with mp.workdps(ref.DPS):
+        e2 = ref.etas(en, et, qq, omt)[1] ** 2
+        want = {
+            "A": cr["A"],
+            "C": cr["C"],
+            "A0": cr["A0"],
+            "A1": cr["A1"],
+            "Bh": cr["B"] / e2,
+            "B0h": cr["B0"] / e2,
+            "B1h": cr["B1"] / e2,
+            "C0h": cr["C0"] / e2,
+        }
+    out["scaled_coefficients"] = (_max(_rel(cs[k], want[k]) for k in want), "")
+    for method in ("linear", "exact"):
+        s = theory.steady_state(en, et, qq, one_minus_eps_t=omt, method=method)
+        if method == "linear":
+            sr = ref.steady_linear(en, et, qq, omt)
+        else:
+            sr = ref.steady_exact(en, et, qq, mp.exp(mp.mpf(float(s.log_r))), omt)
+        lr_err = float(abs(mp.mpf(float(s.log_r)) - mp.log(sr["r"])) / max(1, abs(mp.log(sr["r"]))))
+        err = {"log_r": lr_err, "x": _rel(s.x, sr["x"]), "cos2": _rel(s.cos2, sr["cos2"])}
+        note = ""
+        if float(s.log_r) < math.log(np.finfo(float).max):
+            err["r"] = _rel(s.r, sr["r"])
+        else:
+            try:
+                _ = s.r
+                note = "r overflow not reported"
+            except ValueError:
+                note = "r beyond float64: .r raises, .log_r given"
+        out[f"steady_state[{method}]"] = (_max(err.values()), note, err)
+    r = theory.relaxation(en, et, qq, one_minus_eps_t=omt)
+    rr = ref.relaxation(en, et, qq, omt)
+    err = {k: _rel(getattr(r, k), rr[k]) for k in ("a0", "a1", "a2", "tau_rel", "x_inf")}
+    out["relaxation"] = (_max(err.values()), "", err)
+    return out
+
+
+def smooth_limit_rows():
+    from roughgas import theory
+
+    rows = []
+    for method in ("linear", "exact"):
+        errs = []
+        for en in np.concatenate([np.linspace(0, 1, 11), [1e-12, 1 - 1e-12]]):
+            got = float(theory.smooth_limit(en, method=method))
+            want = ref.smooth_limit(en, exact=method == "exact")
+            errs.append(abs(got - float(want)) if abs(want) < 1e-12 else _rel(got, want))
+        rows.append((f"smooth_limit[{method}]", max(errs)))
+    return rows
+
+
+def _mp_rhs(en, et, qq, omt, correlations=True):
+    """The scaled right-hand side of (ln T, ln r, x), eqs. (12), (88), (92), in mpmath."""
+    rel_s = sc.scaled_relations()
+    args = [
+        sp.Symbol("x", real=True),
+        sc.P,
+        sc.Q,
+        *[sp.Symbol(n, real=True) for n in ("A", "C", "A0", "A1")],
+        sc.Bh,
+        sc.B0h,
+        sc.B1h,
+        sc.C0h,
+    ]
+    from . import relations as rel
+
+    args[0] = rel.x
+    args[3:7] = [rel.A, rel.C, rel.A0, rel.A1]
+    fns = {k: sp.lambdify(args, rel_s[k], "mpmath") for k in ("dlnT", "dlnr", "dx")}
+    with mp.workdps(ref.DPS):
+        cr = ref.coefficients(en, et, qq, omt)
+        e2 = ref.etas(en, et, qq, omt)[1] ** 2
+        cv = [cr["A"], cr["C"], cr["A0"], cr["A1"], cr["B"] / e2, cr["B0"] / e2, cr["B1"] / e2, cr["C0"] / e2]
+
+    def f(t, y):
+        lnT, lnr, x = y
+        x = x if correlations else 0
+        P, Q = mp.exp(lnr) * e2, e2 / mp.exp(lnr)
+        return [
+            fns["dlnT"](x, P, Q, *cv),
+            fns["dlnr"](x, P, Q, *cv),
+            fns["dx"](x, P, Q, *cv) if correlations else 0,
+        ]
+
+    return f
+
+
+def evolve_rows():
+    """evolve against an mpmath Taylor-series solution (mp.odefun, 25 digits) to tau = 10 (ln T,
+    ln r and cos2), and ln T at tau = 1e6 against the exact steady decay rate; bound rtol 1e-8."""
+    from roughgas import theory
+
+    rows = []
+    for label, en, et, qq, omt, r0 in (
+        ("generic", 0.9, 0.5, 0.4, None, 1.0),
+        ("near-smooth 1-eps_t=1e-12", 0.9, None, 0.4, 1e-12, 1.0),
+        ("elastic, rough", 1.0, -0.5, 0.4, None, 2.0),
+        ("near-smooth 1-eps_t=1e-200", 0.9, None, 0.4, 1e-200, 1e3),
+    ):
+        taus = [1.0, 5.0, 10.0]
+        ev = theory.evolve(en, et, qq, r0=r0, tau=taus, one_minus_eps_t=omt, rtol=1e-11, atol=1e-14)
+        with mp.workdps(25):
+            sol = mp.odefun(_mp_rhs(en, et, qq, omt), 0, [mp.mpf(0), mp.log(mp.mpf(r0)), mp.mpf(0)])
+            want = [sol(mp.mpf(t)) for t in taus]
+        err = max(
+            max(
+                abs(float(ev.log_T[i]) - float(w[0])) / max(1, abs(float(w[0]))),
+                abs(float(np.log(ev.r[i])) - float(w[1])) / max(1, abs(float(w[1]))),
+                abs(float(ev.cos2[i]) - (1 / 3 + 1.2 * float(w[2]))) / (1 / 3 + 1.2 * float(w[2])),
+            )
+            for i, w in enumerate(want)
+        )
+        rows.append((f"evolve[{label}] tau <= 10", err, ev.nfev))
+    # long times: ln T(1e6) = ln T(tau1) + rate (1e6 - tau1) once r, x are stationary
+    en, et, qq = 0.9, 0.5, 0.4
+    ev = theory.evolve(en, et, qq, r0=1.0, tau=[400.0, 1e6], rtol=1e-11, atol=1e-14, method="LSODA")
+    s = ref.steady_exact(en, et, qq, mp.mpf(float(ev.r[0])))
+    import generated
+
+    c = generated.coefficients(en, et, qq)
+    lr = generated.log_rates(float(s["r"]), float(s["x"]), c["A"], c["B"], c["C"])["dlnT"]
+    want = float(ev.log_T[0]) + float(lr) * (1e6 - 400.0)
+    rows.append(("evolve[tau = 1e6] ln T", abs(float(ev.log_T[1]) - want) / abs(want), ev.nfev))
+    return rows
+
+
+def run(out_dir="reports"):
+    rep = {"cases": [], "smooth_limit": smooth_limit_rows(), "evolve": evolve_rows()}
+    for case in cases():
+        res = evaluate(case)
+        rep["cases"].append(
+            {
+                "category": case[0],
+                "label": case[1],
+                "results": {k: {"max_rel": v[0], "note": v[1]} for k, v in res.items()},
+            }
+        )
+    Path(out_dir).mkdir(exist_ok=True)
+    (Path(out_dir) / "stability.json").write_text(json.dumps(rep, indent=1) + "\n")
+    (Path(out_dir) / "stability.md").write_text(markdown(rep))
+    return rep
+
+
+BOUNDS = {
+    "relaxation": (
+        1e-9,
+        "a2 alone: where a2 -> 0 (eps_n = 1, q = 2, eps_t -> 1) its own Horner coefficient"
+        " 8/3 - 4q/3 vanishes and rounds; tau_rel and x_inf keep 1e-14",
+    )
+}
+
+
+def markdown(rep):
+    funcs = list(rep["cases"][0]["results"])
+    cats = list(dict.fromkeys(c["category"] for c in rep["cases"]))
+    out = [
+        "# Numerical stability against mpmath",
+        "",
+        f"Generated by `make stability` (derivation/stability.py). Reference: the derivation's sympy"
+        f" expressions evaluated with mpmath at {ref.DPS} digits from the exact float64 inputs. Tolerance"
+        f" rtol {RTOL:g} unless stated. ln r is compared with rtol relative to max(1, |ln r|).",
+        "",
+        "| function | " + " | ".join(cats) + " | verdict |",
+        "|---|" + "---|" * (len(cats) + 1),
+    ]
+    for f in funcs:
+        worst, notes = [], set()
+        for cat in cats:
+            vals = [c["results"][f]["max_rel"] for c in rep["cases"] if c["category"] == cat]
+            notes |= {
+                c["results"][f]["note"]
+                for c in rep["cases"]
+                if c["category"] == cat and c["results"][f]["note"]
+            }
+            worst.append(max(vals))
+        bound, why = BOUNDS.get(f, (RTOL, ""))
+        ok = all(w <= bound for w in worst)
+        verdict = ("ok" if ok else "**fails**") + (f" (bound {bound:g}: {why})" if why else "")
+        if notes:
+            verdict += "; " + "; ".join(sorted(notes))
+        out.append(f"| {f} | " + " | ".join(f"{w:.1e}" for w in worst) + f" | {verdict} |")
+    out += ["", "## Smooth limit K⁽⁰⁾", "", "| function | max error | verdict |", "|---|---|---|"]
+    for name, err in rep["smooth_limit"]:
+        out.append(f"| {name} | {err:.1e} | {'ok' if err <= RTOL else '**fails**'} |")
+    out += [
+        "",
+        "## Time evolution",
+        "",
+        "Bound rtol 1e-8: the integrator (LSODA) runs at rtol 1e-11 here (default 1e-9), so the ODE"
+        " tolerance, not float64, limits the digits. Reference: mpmath Taylor integration (mp.odefun, 25"
+        " digits); at τ = 1e6 the exact steady decay rate of ln T.",
+        "",
+        "| case | max error | solver evaluations | verdict |",
+        "|---|---|---|---|",
+    ]
+    for name, err, nfev in rep["evolve"]:
+        out.append(f"| {name} | {err:.1e} | {nfev} | {'ok' if err <= 1e-8 else '**fails**'} |")
+    out += [
+        "",
+        "## Per case",
+        "",
+        "| category | case | " + " | ".join(funcs) + " |",
+        "|---|---|" + "---|" * len(funcs),
+    ]
+    for c in rep["cases"]:
+        out.append(
+            f"| {c['category']} | {c['label']} | "
+            + " | ".join(f"{c['results'][f]['max_rel']:.1e}" for f in funcs)
+            + " |"
+        )
+    out += [
+        "",
+        "Public unscaled B, B0, B1, C0 are ~eta_t^2 and underflow for 1 - eps_t below ~1e-154:",
+        "they are then excluded from the relative check (listed as underflow); the scaled",
+        "coefficients (Bh = B/eta_t^2, ...) that the theory uses keep full precision.",
+    ]
+    return "\n".join(out) + "\n"
