@@ -76,7 +76,10 @@ def markdown(n, rows):
         )
     out += [
         "",
-        "'generated API' validates inputs (finite, in range, broadcast) and handles eps_t = 1;"
-        " 'generated core' is the bare emitted function chain.",
+        "'generated API' is the public path: input validation, the accurate forms (exact complements"
+        " 1 - eps_n, 1 +- eps_t; scaled near-smooth variables, reports/stability.md) and the eps_t = 1"
+        " mask. 'generated core' is the plain emitted chain (coefficients_eta, r_inf_linear,"
+        " x_inf_linear): as fast as the printed formulas, accurate for moderate inputs only."
+        " The difference is what accuracy at the singular edges costs.",
     ]
     return "\n".join(out) + "\n"
