@@ -6,7 +6,7 @@ STAMP := $(VENV)/.installed
 export PYTHONHASHSEED := 0
 export PIP_DISABLE_PIP_VERSION_CHECK := 1
 
-.PHONY: regenerate emit compare check test lint format validate bench stability clean-venv
+.PHONY: regenerate emit compare check test lint format validate bench stability figures clean-venv
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -48,6 +48,10 @@ validate: $(STAMP)
 ## stability: every public numeric function against mpmath, reports/stability.md
 stability: $(STAMP)
 	$(BIN)/python -m derivation stability
+
+## figures: every scene in scenes/ with the quick preset into figures/
+figures: $(STAMP)
+	for s in scenes/fig*.toml; do $(BIN)/python -m roughgas run $$s --quick --out figures/$$(basename $$s .toml) || exit 1; done
 
 ## bench: benchmarks, reports/bench.md
 bench: $(STAMP)

@@ -1,4 +1,4 @@
-"""Command line: `python -m roughgas dsmc ...` (more subcommands come with scenes).
+"""Command line: `python -m roughgas dsmc|plan|run ...`.
 
 Bad arguments print a message naming the parameter and exit with code 2.
 """
@@ -75,14 +75,55 @@ def _run_dsmc(args):
     return 0
 
 
+def _scene_parsers(sub):
+    p = sub.add_parser("plan", help="print the plan of a scene (what will be computed, predicted time)")
+    p.add_argument("scene", help="scene file (TOML), e.g. scenes/fig02-cos2-eps_t.toml")
+    p.add_argument("--json", action="store_true", help="print the plan as one JSON object")
+    p.add_argument("--quick", action="store_true", help="the quick preset (DSMC N <= 1e5)")
+    p = sub.add_parser("run", help="run a scene: results.json, CSV tables and a PNG figure")
+    p.add_argument("scene")
+    p.add_argument("--out", required=True, help="output folder")
+    p.add_argument("--quick", action="store_true", help="the quick preset (DSMC N <= 1e5)")
+
+
+def _load_scene(args):
+    from .scene import load
+
+    sc = load(args.scene)
+    if args.quick and sc.dsmc is not None:
+        sc.dsmc["particles"] = min(sc.dsmc["particles"], 100_000)
+    return sc
+
+
+def _run_scene(args):
+    from . import plan as plan_mod
+    from . import runner
+
+    sc = _load_scene(args)
+    if args.command == "plan":
+        pl = plan_mod.public(plan_mod.make(sc))
+        if args.json:
+            print(json.dumps(pl))
+        else:
+            print(f"{pl['scene']}: {len(pl['steps'])} steps, predicted {pl['predicted_seconds']:.1f} s")
+            for s in pl["steps"]:
+                print(f"  {s['kind']:>9}  {s['predicted_seconds']:8.2f} s  {s['what']}")
+        return 0
+    res = runner.run(sc, args.out)
+    print(f"wrote {args.out}: {', '.join(res['tables'])} ({res['wall_s']:.1f} s)", file=sys.stderr)
+    return 0
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(prog="python -m roughgas", description=__doc__)
     sub = parser.add_subparsers(dest="command", required=True)
     _dsmc_parser(sub)
+    _scene_parsers(sub)
     args = parser.parse_args(argv)
     try:
         if args.command == "dsmc":
             return _run_dsmc(args)
+        return _run_scene(args)
     except ValueError as exc:
         parser.exit(2, f"{parser.prog} {args.command}: error: {exc}\n")
     return 2

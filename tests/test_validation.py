@@ -16,3 +16,10 @@ def test_dsmc_validation_report():
     trunc = sum(r["truncated"] for r in rep["steady"])
     assert trunc <= 1e-6 * sum(r["collisions"] for r in rep["steady"])
     assert (ROOT / "reports" / "dsmc-validation.md").is_file()
+
+
+@pytest.mark.validate
+def test_verification_report():
+    rep = validation.verification(ROOT / "reports")
+    assert len(rep["rows"]) == len(validation.VERIFY_GRID)
+    assert (ROOT / "reports" / "verification.md").is_file()

@@ -1,0 +1,252 @@
+"""PNG figures of scene results (matplotlib, the optional 'plot' extra)."""
+
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+STYLE = {
+    ("linear", "derived"): "-",
+    ("exact", "derived"): ":",
+    ("linear", "paper"): "--",
+    ("exact", "paper"): "-.",
+}
+LABEL = {
+    "eps_n": "ε_n",
+    "eps_t": "ε_t",
+    "q": "q",
+    "cos2": "⟨cos²θ⟩∞",
+    "r": "r∞",
+    "tau_rel": "τ_rel",
+    "x": "x∞",
+}
+
+
+def _cols(tables, name):
+    t = tables.get(name)
+    if not t or not t["rows"]:
+        return None
+    arr = list(zip(*t["rows"]))
+    return {c: np.array(v) for c, v in zip(t["columns"], arr)}
+
+
+def _steady_y(c, y):
+    return np.exp(c["log_r"].astype(float)) if y == "r" else c[y].astype(float)
+
+
+def _lines(scene, tables, ax):
+    x, y, by = scene.plot["x"], scene.plot["y"], scene.plot["by"]
+    src = "relaxation" if y == "tau_rel" else "steady"
+    c = _cols(tables, src)
+    keys = (
+        [("linear", s) for s in scene.theory["coefficients"]]
+        if src == "relaxation"
+        else [(m, s) for m in scene.theory["methods"] for s in scene.theory["coefficients"]]
+    )
+    colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    for i, b in enumerate(np.unique(c[by])):
+        for m, s in keys:
+            sel = (c[by] == b) & (c["coefficients"] == s) & ((c["method"] == m) if src == "steady" else True)
+            order = np.argsort(c[x][sel])
+            yy = (
+                c[y][sel].astype(float)
+                if src == "relaxation"
+                else _steady_y({k: v[sel] for k, v in c.items()}, y)
+            )
+            ax.plot(
+                c[x][sel][order],
+                yy[order],
+                STYLE[(m, s)],
+                color=colors[i % 10],
+                label=f"{LABEL.get(by, by)} = {b:g} ({m}, {s})",
+            )
+    d = _cols(tables, "dsmc_steady")
+    if d is not None and y in ("cos2", "r"):
+        for i, b in enumerate(np.unique(c[by])):
+            sel = d[by] == b
+            if np.any(sel):
+                ax.errorbar(
+                    d[x][sel],
+                    d[y][sel].astype(float),
+                    yerr=d[f"{y}_err"][sel].astype(float),
+                    fmt="o",
+                    color=colors[i % 10],
+                    ms=4,
+                    label=f"DSMC {LABEL.get(by, by)} = {b:g}",
+                )
+    if y == "cos2":
+        ax.axhline(1 / 3, color="0.5", lw=0.8)
+    if y == "r":
+        ax.set_yscale("log")
+    ax.set_xlabel(LABEL.get(x, x))
+    ax.set_ylabel(LABEL.get(y, y))
+    ax.legend(fontsize=6)
+
+
+def _maps(scene, tables, fig, as_r=False):
+    c = _cols(tables, "steady")
+    sel0 = (c["method"] == scene.theory["methods"][0]) & (
+        c["coefficients"] == scene.theory["coefficients"][0]
+    )
+    qs = np.unique(c["q"][sel0])
+    axes = fig.subplots(len(qs), 1, squeeze=False)[:, 0]
+    for ax, qv in zip(axes, qs):
+        sel = sel0 & (c["q"] == qv)
+        en, et = c["eps_n"][sel].astype(float), c["eps_t"][sel].astype(float)
+        cos2, lr = c["cos2"][sel].astype(float), c["log_r"][sel].astype(float)
+        ok = np.isfinite(lr)
+        if as_r:
+            cs = ax.tricontourf(lr[ok] / np.log(10), et[ok], cos2[ok], levels=30, cmap="coolwarm")
+            ax.tricontour(lr[ok] / np.log(10), et[ok], cos2[ok] - 1 / 3, levels=[0], colors="k")
+            ax.tricontour(
+                lr[ok] / np.log(10),
+                et[ok],
+                en[ok],
+                levels=[0.2, 0.5, 0.8, 0.95],
+                colors="0.3",
+                linestyles="--",
+                linewidths=0.7,
+            )
+            ax.set_xlabel("log10 r∞")
+            ax.set_ylabel("ε_t")
+        else:
+            cs = ax.tricontourf(en[ok], et[ok], cos2[ok], levels=30, cmap="coolwarm")
+            ax.tricontour(en[ok], et[ok], cos2[ok] - 1 / 3, levels=[0], colors="k")
+            ax.tricontour(
+                en[ok],
+                et[ok],
+                lr[ok] / np.log(10),
+                levels=[-1, -0.5, 0, 0.5, 1, 2, 3],
+                colors="0.3",
+                linestyles="--",
+                linewidths=0.7,
+            )
+            ax.set_xlabel("ε_n")
+            ax.set_ylabel("ε_t")
+        ax.set_title(f"q = {qv:.3g}", fontsize=8)
+        fig.colorbar(cs, ax=ax, label="⟨cos²θ⟩∞")
+
+
+def _series(scene, tables, fig):
+    qs = scene.observe["series"]["quantities"]
+    axes = fig.subplots(len(qs), 1, squeeze=False)[:, 0]
+    c, d = _cols(tables, "series_theory"), _cols(tables, "dsmc_series")
+    colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    for ax, qn in zip(axes, qs):
+        col = "R_over_T0" if qn == "R" else qn
+        keys = sorted({(float(a), float(b), float(cc)) for a, b, cc in zip(c["eps_n"], c["eps_t"], c["q"])})
+        for i, k in enumerate(keys):
+            for s in scene.theory["coefficients"]:
+                for corr in scene.theory["correlations"]:
+                    sel = (
+                        (c["eps_n"] == k[0])
+                        & (c["eps_t"] == k[1])
+                        & (c["q"] == k[2])
+                        & (c["coefficients"] == s)
+                        & (c["correlations"] == corr)
+                    )
+                    ls = "-" if s == "derived" else "--"
+                    ax.plot(
+                        c["tau"][sel],
+                        c[col][sel].astype(float),
+                        ls if corr else ":",
+                        color=colors[i % 10],
+                        label=f"theory q={k[2]:.3g} ({s}{'' if corr else ', b=0'})",
+                    )
+            if d is not None:
+                sel = (d["eps_n"] == k[0]) & (d["eps_t"] == k[1]) & (d["q"] == k[2])
+                if np.any(sel):
+                    ax.plot(
+                        d["tau"][sel],
+                        d[col][sel].astype(float),
+                        "o",
+                        ms=3,
+                        color=colors[i % 10],
+                        label=f"DSMC q={k[2]:.3g}",
+                    )
+        ax.set_xscale("log")
+        if qn in ("T", "R"):
+            ax.set_yscale("log")
+        if qn == "cos2":
+            ax.axhline(1 / 3, color="0.5", lw=0.8)
+        ax.set_ylabel({"r": "r(τ)", "cos2": "⟨cos²θ⟩(τ)", "T": "T/T(0)", "R": "R/T(0)"}[qn])
+        ax.legend(fontsize=6)
+    axes[-1].set_xlabel("τ (collisions per particle)")
+
+
+def _coefficients(scene, tables, fig):
+    c = _cols(tables, "coefficients")
+    axes = fig.subplots(2, 1)
+    for ax, names in zip(axes, (("A", "B", "C"), ("A0", "B0", "C0", "A1", "B1"))):
+        colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+        for i, k in enumerate(names):
+            for s, ls in (("derived", "-"), ("paper", "--")):
+                sel = c["source"] == s
+                if np.any(sel):
+                    o = np.argsort(c["eps_t"][sel])
+                    ax.plot(
+                        c["eps_t"][sel][o],
+                        c[k][sel][o].astype(float),
+                        ls,
+                        color=colors[i],
+                        label=f"{k} ({s})",
+                    )
+        ax.axhline(0, color="0.6", lw=0.6)
+        ax.set_xlabel("ε_t")
+        ax.legend(fontsize=6, ncol=2)
+
+
+def _histogram(scene, tables, ax):
+    c = _cols(tables, "histograms")
+    for cls in ("all", "fast", "slow"):
+        sel = (c["class"] == cls) & (c["seed"] == 0)
+        ax.step(c["bin_lo"][sel].astype(float), c["density"][sel].astype(float), where="post", label=cls)
+    ax.set_xlabel("|cos θ|")
+    ax.set_ylabel("f(|cos θ|)")
+    ax.legend()
+
+
+def _ratio(scene, tables, fig):
+    c = _cols(tables, "series_theory")
+    ax = fig.subplots(1, 1)
+    for col, lab in (("log_T", "T/T⁽⁰⁾"), ("log_R_over_T0", "R/R⁽⁰⁾")):
+        w, wo = c["correlations"] == True, c["correlations"] == False  # noqa: E712
+        ax.plot(c["tau"][w], np.exp(c[col][w].astype(float) - c[col][wo].astype(float)), label=lab)
+    ax.set_xscale("log")
+    ax.set_xlabel("τ")
+    ax.set_ylabel("with / without correlations")
+    ins = ax.inset_axes([0.55, 0.15, 0.4, 0.35])
+    w = c["correlations"] == True  # noqa: E712
+    r = c["r"][w].astype(float)
+    ins.plot(c["tau"][w], r / r[0] - 1)
+    ins.set_xscale("log")
+    ins.set_title("r(τ)/r(0) − 1", fontsize=7)
+    ax.legend()
+
+
+def draw(scene, results, out_dir):
+    """Draw the scene's figure into out_dir; returns the PNG paths."""
+    tables = results["tables"]
+    kind = scene.plot["kind"]
+    fig = plt.figure(figsize=(6, 4.5) if kind not in ("map", "map_r", "series", "coefficients") else (6, 8))
+    if kind == "lines":
+        _lines(scene, tables, fig.subplots(1, 1))
+    elif kind in ("map", "map_r"):
+        _maps(scene, tables, fig, as_r=kind == "map_r")
+    elif kind == "series":
+        _series(scene, tables, fig)
+    elif kind == "coefficients":
+        _coefficients(scene, tables, fig)
+    elif kind == "histogram":
+        _histogram(scene, tables, fig.subplots(1, 1))
+    elif kind == "ratio":
+        _ratio(scene, tables, fig)
+    fig.suptitle(scene.title, fontsize=9)
+    fig.tight_layout()
+    path = Path(out_dir) / f"{Path(scene.path).stem}.png"
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return [path]
