@@ -106,6 +106,12 @@ def _run_scene(args):
             print(json.dumps(pl))
         else:
             print(f"{pl['scene']}: {len(pl['steps'])} steps, predicted {pl['predicted_seconds']:.1f} s")
+            if "chosen" in pl:
+                ch = pl["chosen"]
+                print(
+                    f"  accuracy {ch['target']}: chosen N = {ch['particles']},"
+                    f" averaging window tau = {ch['tau_avg']:.3g}"
+                )
             for s in pl["steps"]:
                 print(f"  {s['kind']:>9}  {s['predicted_seconds']:8.2f} s  {s['what']}")
         return 0

@@ -8,7 +8,8 @@
     [theory]     methods = ["linear", "exact"], coefficients = ["derived", "paper"],
                  correlations = [true, false]
     [dsmc]       particles, tau, discard, seeds, step; eps_n/eps_t/q override the gas (fewer points)
-    [accuracy]   ode_rtol
+    [accuracy]   ode_rtol; cos2_stderr, r_stderr (DSMC standard errors: the planner chooses N and the
+                 averaging window) and max_seconds (refuse targets that cost more)
     [plot]       kind = "lines" | "map" | "map_r" | "series" | "coefficients" | "histogram" | "ratio",
                  x, y, by
 
@@ -33,7 +34,7 @@ SECTIONS = {
     "observe": {"steady", "coefficients", "relaxation", "series", "histograms"},
     "theory": {"methods", "coefficients", "correlations"},
     "dsmc": {"eps_n", "eps_t", "q", "particles", "tau", "discard", "seeds", "step"},
-    "accuracy": {"ode_rtol"},
+    "accuracy": {"ode_rtol", "cos2_stderr", "r_stderr", "max_seconds"},
     "plot": {"kind", "x", "y", "by"},
 }
 STEADY = ("cos2", "r", "x")
@@ -201,6 +202,13 @@ def parse(data, path="<scene>"):
         _err("observe.histograms", "f(|cos theta|) needs a [dsmc] source")
     acc = data.get("accuracy", {})
     accuracy = {"ode_rtol": float(_number("accuracy.ode_rtol", acc.get("ode_rtol", 1e-9), 1e-13, 1e-2))}
+    for k in ("cos2_stderr", "r_stderr"):
+        if k in acc:
+            accuracy[k] = float(_number(f"accuracy.{k}", acc[k], 1e-9, 1.0))
+            if "dsmc" not in data:
+                _err(f"accuracy.{k}", "a DSMC standard error needs a [dsmc] source")
+    if "max_seconds" in acc:
+        accuracy["max_seconds"] = float(_number("accuracy.max_seconds", acc["max_seconds"], 1e-3, 1e7))
     pl = data.get("plot", {})
     plot = {
         "kind": _choices("plot.kind", pl.get("kind", "lines"), PLOTS)[0],

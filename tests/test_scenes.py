@@ -122,3 +122,42 @@ def test_cli_plan_json_and_typo_exit_code(tmp_path):
         [sys.executable, "-m", "roughgas", "plan", str(bad)], cwd=ROOT, capture_output=True, text=True
     )
     assert out.returncode == 2 and "observe.stedy" in out.stderr
+
+
+ACC = {
+    "gas": {"eps_n": 0.9, "eps_t": 0.0, "q": 0.4},
+    "observe": {"steady": ["cos2"]},
+    "dsmc": {"discard": 10},
+}
+
+
+def test_accuracy_target_chooses_n_and_window():
+    sc = scene.parse({**ACC, "accuracy": {"cos2_stderr": 1e-4}})
+    pl = plan.make(sc)
+    ch = pl["chosen"]
+    # the cost model's own promise: c / sqrt(N tau_avg) meets the target
+    assert plan.STDERR_C["cos2"] / (ch["particles"] * ch["tau_avg"]) ** 0.5 <= 1e-4 * 1.0001
+    dsmc_step = [s for s in pl["steps"] if s["kind"] == "dsmc"][0]
+    assert dsmc_step["particles"] == ch["particles"] and dsmc_step["predicted_seconds"] > 0
+
+
+def test_unreachable_target_is_refused_before_running(tmp_path):
+    with pytest.raises(plan.PlanError, match="max_seconds"):
+        plan.make(scene.parse({**ACC, "accuracy": {"cos2_stderr": 1e-7, "max_seconds": 10}}))
+    path = tmp_path / "hard.toml"
+    path.write_text(
+        '[gas]\neps_n = 0.9\neps_t = 0.0\nq = 0.4\n[observe]\nsteady = ["cos2"]\n[dsmc]\n'
+        "discard = 10\n[accuracy]\ncos2_stderr = 1e-7\nmax_seconds = 10\n"
+    )
+    out = subprocess.run(
+        [sys.executable, "-m", "roughgas", "plan", str(path), "--json"],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+    )
+    assert out.returncode == 2 and "max_seconds" in out.stderr
+
+
+def test_accuracy_needs_dsmc():
+    with pytest.raises(scene.SceneError, match="accuracy.cos2_stderr"):
+        scene.parse({"gas": ACC["gas"], "observe": ACC["observe"], "accuracy": {"cos2_stderr": 1e-4}})
