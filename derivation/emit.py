@@ -259,6 +259,12 @@ def _scaled_parts():
             "B, B0, B1, C0 from their scaled forms (Bh = B/eta_t^2, ...).",
         ),
         emit_function(
+            "scale_b_type",
+            [sc.e2, rel.B, rel.B0, rel.B1, rel.C0],
+            {"Bh": rel.B / sc.e2, "B0h": rel.B0 / sc.e2, "B1h": rel.B1 / sc.e2, "C0h": rel.C0 / sc.e2},
+            "Bh = B/eta_t^2, B0h, B1h, C0h from unscaled coefficients (e.g. the printed ones).",
+        ),
+        emit_function(
             "scaled_rates",
             [rel.x, sc.P, sc.Q, *cargs],
             {k: rel_s[k] for k in ("dlnT", "dlnR", "dlnr", "dx")},

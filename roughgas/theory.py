@@ -40,16 +40,8 @@ def _scaled(eps_n, eps_t, q, coefficients, one_minus_eps_t):
     if coefficients == "paper":
         printed = generated.paper_coefficients(eps_n, eps_t, q, one_minus_eps_t=one_minus_eps_t)
         e2 = np.where(p["smooth"], 1.0, p["eta_t"] ** 2)  # printed B-type coefficients ~ eta_t^2 too
-        c = {
-            "A": printed["A"],
-            "C": printed["C"],
-            "A0": printed["A0"],
-            "A1": printed["A1"],
-            "Bh": printed["B"] / e2,
-            "B0h": printed["B0"] / e2,
-            "B1h": printed["B1"] / e2,
-            "C0h": printed["C0"] / e2,
-        }
+        c = {k: printed[k] for k in ("A", "C", "A0", "A1")}
+        c.update(generated.scale_b_type(e2, printed["B"], printed["B0"], printed["B1"], printed["C0"]))
     return c, p["log_eta_t"], p["smooth"]
 
 

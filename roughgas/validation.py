@@ -88,6 +88,16 @@ def transient(point=(0.8, 0.8, 0.4), particles=100_000, seeds=4):
     return {"point": point, "particles": particles, "seeds": seeds, "rows": rows}
 
 
+def _transient_table(rows):
+    out = ["| τ | r (DSMC) | r (theory) | ⟨cos²θ⟩ (DSMC) | ⟨cos²θ⟩ (theory) |", "|---|---|---|---|---|"]
+    for r in rows:
+        out.append(
+            f"| {r['tau']:g} | {r['r']:.4g} ± {r['r_err']:.1g} | {r['r_theory']:.4g} | "
+            f"{r['cos2']:.5f} ± {r['cos2_err']:.1g} | {r['cos2_theory']:.5f} |"
+        )
+    return out
+
+
 def markdown(rep):
     out = [
         "# DSMC validation",
@@ -137,14 +147,8 @@ def markdown(rep):
         f"Point {rep['transient']['point']} (the paper's Fig. 7 used MD; this is DSMC), "
         f"N = {rep['transient']['particles']}, {rep['transient']['seeds']} seeds.",
         "",
-        "| τ | r (DSMC) | r (theory) | ⟨cos²θ⟩ (DSMC) | ⟨cos²θ⟩ (theory) |",
-        "|---|---|---|---|---|",
     ]
-    for r in rep["transient"]["rows"]:
-        out.append(
-            f"| {r['tau']:g} | {r['r']:.4g} ± {r['r_err']:.1g} | {r['r_theory']:.4g} | "
-            f"{r['cos2']:.5f} ± {r['cos2_err']:.1g} | {r['cos2_theory']:.5f} |"
-        )
+    out += _transient_table(rep["transient"]["rows"])
     return "\n".join(out) + "\n"
 
 
@@ -248,12 +252,6 @@ def verification_markdown(rep):
         "",
         "## Transient from ω = 0 (ε_n = ε_t = 0.8, q = 2/5)",
         "",
-        "| τ | r (DSMC) | r (theory) | ⟨cos²θ⟩ (DSMC) | ⟨cos²θ⟩ (theory) |",
-        "|---|---|---|---|---|",
     ]
-    for r in rep["transient"]["rows"]:
-        out.append(
-            f"| {r['tau']:g} | {r['r']:.4g} ± {r['r_err']:.1g} | {r['r_theory']:.4g} | "
-            f"{r['cos2']:.5f} ± {r['cos2_err']:.1g} | {r['cos2_theory']:.5f} |"
-        )
+    out += _transient_table(rep["transient"]["rows"])
     return "\n".join(out) + "\n"
