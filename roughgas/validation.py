@@ -37,6 +37,7 @@ def steady(point, particles=200_000, tau=120.0, discard=40.0, seed=1, step=0.5):
         "discard": discard,
         "wall_s": res.wall_s,
         "truncated": res.truncated_pairs,
+        "collisions": res.collisions,
     }
     for name, th in (("linear", lin), ("exact", exact)):
         row[f"r_{name}"], row[f"cos2_{name}"] = float(th.r), float(th.cos2)
