@@ -177,6 +177,12 @@ def formulas_source():
             "<cos^2 theta> = 1/3 + (6/5) x, eqs. (11), (89), (96).",
         ),
         emit_function(
+            "x_of_cos2",
+            [sp.Symbol("cos2", real=True)],
+            {"x": sp.solve(rel.cos2_of_x() - sp.Symbol("cos2", real=True), rel.x)[0]},
+            "x = (5/6)(<cos^2 theta> - 1/3), eq. (89), the inverse of cos2_of_x.",
+        ),
+        emit_function(
             "riccati",
             [r, *cs],
             riccati,

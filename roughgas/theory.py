@@ -280,7 +280,7 @@ def evolve(
         y0 = [-c["A"] * t_start, np.log(c["Bh"]) + 2.0 * le + np.log(t_start), float(x_start)]
     else:
         t_start = 0.0
-        y0 = [0.0, np.log(r0), (5.0 / 6.0) * (cos2_0 - 1.0 / 3.0) if correlations else 0.0]
+        y0 = [0.0, np.log(r0), float(generated.x_of_cos2(cos2_0)["x"]) if correlations else 0.0]
     t_end = max(taus.max(), t_start)
     grid = np.clip(taus[order], t_start, None)
     sol = solve_ivp(rhs, (t_start, t_end), y0, method=method, t_eval=grid, rtol=rtol, atol=atol)
