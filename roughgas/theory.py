@@ -33,7 +33,7 @@ def coefficient_values(eps_n, eps_t, q, *, coefficients="derived", one_minus_eps
     return fn(eps_n, eps_t, q, one_minus_eps_t=one_minus_eps_t)
 
 
-def _scaled(eps_n, eps_t, q, coefficients, one_minus_eps_t):
+def _scaled(eps_n, eps_t, q, coefficients, one_minus_eps_t, with_parameters=False):
     """(scaled coefficients A, C, A0, A1, Bh, B0h, B1h, C0h; log eta_t; eps_t = 1 mask)."""
     _choice("coefficients", coefficients, _SOURCES)
     c, p = generated.scaled_coefficients(eps_n, eps_t, q, one_minus_eps_t=one_minus_eps_t)
@@ -42,6 +42,8 @@ def _scaled(eps_n, eps_t, q, coefficients, one_minus_eps_t):
         e2 = np.where(p["smooth"], 1.0, p["eta_t"] ** 2)  # printed B-type coefficients ~ eta_t^2 too
         c = {k: printed[k] for k in ("A", "C", "A0", "A1")}
         c.update(generated.scale_b_type(e2, printed["B"], printed["B0"], printed["B1"], printed["C0"]))
+    if with_parameters:
+        return c, p["log_eta_t"], p["smooth"], p
     return c, p["log_eta_t"], p["smooth"]
 
 
@@ -188,14 +190,13 @@ def relaxation(eps_n, eps_t, q, *, coefficients="derived", one_minus_eps_t=None)
     tau_rel = 2/sqrt(a1^2 - 4 a0 a2) (reports/comparison.md, eq:98 and eq:rel_time).  Where
     a0 a2 > 0 the tanh of eq. (98) becomes a coth; tau_rel and x_inf are the same.
     """
-    c, le, smooth = _scaled(eps_n, eps_t, q, coefficients, one_minus_eps_t)
+    c, le, smooth, p = _scaled(eps_n, eps_t, q, coefficients, one_minus_eps_t, with_parameters=True)
     if np.any(smooth):
         raise ValueError("relaxation: eps_t = 1 (smooth spheres) has no steady state; use eps_t < 1")
     lr = log_r_inf(c, le)
     P, Q = _pq(lr, le)
     a = generated.riccati_scaled(P, Q, **c)
     if coefficients == "derived":  # on the root a2 = (2C - A - Bh Q)/2 keeps its digits
-        p = generated.parameters(eps_n, eps_t, q, one_minus_eps_t)
         t2 = generated.two_c_minus_a(p["eta_n_bar"], p["eta_t"], p["q"])["value"]
         a["a2"] = generated.a2_on_root(t2, c["Bh"], Q)["a2"]
     sol = generated.riccati_solution(a["a0"], a["a1"], a["a2"])
