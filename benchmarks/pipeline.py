@@ -26,10 +26,10 @@ SCENES = {  # label: (scene text, what a step can use of the 2 cores by itself)
     ),
     "8 DSMC points, N = 4001, τ = 3000": (
         GAS + "[dsmc]\nparticles = 4001\ntau = 3000\ndiscard = 40\n",
-        "little",
+        "both",
     ),
-    "8 MD points, N = 2000, φ = 0.0146, τ = 60": (
-        GAS + "[md]\nparticles = 2000\ntau = 60\ndiscard = 20\n",
+    "8 MD points, N = 2000, φ = 0.0146, τ = 300": (
+        GAS + "[md]\nparticles = 2000\ntau = 300\ndiscard = 20\n",
         "one",
     ),
 }
@@ -57,6 +57,8 @@ RUNS = (
 def executors():
     """Wall time of each scene, fresh each time: serial, --workers 2, --dask local."""
     out = {}
+    # the workers' cost model (1 numba thread) is calibrated once per machine: not part of a run
+    timed([PY, "-c", "from roughgas import cost; cost.load(threads=1)"])
     with tempfile.TemporaryDirectory() as tmp:
         for i, (name, (text, cores)) in enumerate(SCENES.items()):
             scene = Path(tmp) / f"bench{i}.toml"
@@ -97,8 +99,8 @@ def markdown(reg, ex):
         "",
         "Wall time of `python -m roughgas run --fresh` (start-up included), speed-up against serial in"
         " brackets."
-        " A large-N DSMC step already runs on both cores (numba threads), so workers only add start-up;"
-        " small-N"
-        " DSMC steps and the single-threaded MD leave a core idle, which a second worker fills.",
+        " A DSMC step already runs on both cores (numba threads over its cells, at N = 4001 too), so a"
+        " second worker has little to fill; the single-threaded MD leaves a core idle, which a second"
+        " worker fills once the steps outlast the workers' start-up (about 1 s each).",
     ]
     return "\n".join(out) + "\n"

@@ -32,3 +32,21 @@ def timed(cmd, env=None):
     t0 = time.perf_counter()
     subprocess.run(cmd, cwd=ROOT, env=env, check=True, capture_output=True)
     return time.perf_counter() - t0
+
+
+def baseline(repeat=3):
+    """Seconds of a fixed single-threaded workload (a numpy sort of 4e6 doubles and a Python loop
+    of 3e6 additions), best of `repeat`: the yardstick against which the README's seconds are
+    given, so that they can be compared across machines and sessions."""
+    import numpy as np
+
+    x = np.random.default_rng(0).random(4_000_000)
+    best = float("inf")
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        np.sort(x)
+        total = 0
+        for i in range(3_000_000):
+            total += i
+        best = min(best, time.perf_counter() - t0)
+    return best

@@ -68,7 +68,7 @@ def run(args):
     from . import cost, executors, runner
     from . import plan as plan_mod
     from .scene import load
-    from .steps import StepStore
+    from .store import StepStore
 
     sc = load(args.scene)
     if args.command == "run":

@@ -152,12 +152,32 @@ def _startup_seconds(backend):
     return max(times[1], 0.0)  # the bare interpreter is part of any process: keep it in
 
 
-def machine_busy():
-    """True if other processes keep the cores busy (1-minute load above a third of the cores)."""
+def cpu_seconds():
+    """(busy CPU seconds of the whole machine, CPU seconds of this process and its waited-for
+    children), or None where /proc/stat is missing.  Steal time counts as busy: the hypervisor's."""
     try:
-        return os.getloadavg()[0] > 0.34 * (os.cpu_count() or 1)
-    except OSError:
-        return False
+        with open("/proc/stat") as f:
+            ticks = [int(x) for x in f.readline().split()[1:]]
+        hz = os.sysconf("SC_CLK_TCK")
+    except (OSError, ValueError):
+        return None
+    idle = ticks[3] + (ticks[4] if len(ticks) > 4 else 0)  # idle and iowait
+    t = os.times()
+    return (sum(ticks[:8]) - idle) / hz, t.user + t.system + t.children_user + t.children_system
+
+
+def others_busy(before, wall, share=0.2):
+    """True if, since `before` (a cpu_seconds() reading), other processes used more than `share`
+    of the machine's cores over `wall` seconds.  Without /proc/stat: the 1-minute load average
+    above a third of the cores (which also counts this process's own recent work)."""
+    after = cpu_seconds()
+    if before is None or after is None:
+        try:
+            return os.getloadavg()[0] > 0.34 * (os.cpu_count() or 1)
+        except OSError:
+            return False
+    others = (after[0] - before[0]) - (after[1] - before[1])
+    return others > share * wall * (os.cpu_count() or 1)
 
 
 def calibrate(backend, repeats=3, threads=None):
@@ -178,7 +198,7 @@ def calibrate(backend, repeats=3, threads=None):
 
 def _calibrate(backend, repeats, simulate, threads):
     simulate(0.9, 0.5, 0.4, particles=64, tau=1.0, backend=backend)  # load the kernels
-    busy = machine_busy()
+    before, t0 = cpu_seconds(), time.perf_counter()
     rows, times = [], []
     for n, tau, step in CALIBRATION_RUNS:
         if backend == "numpy":
@@ -198,7 +218,7 @@ def _calibrate(backend, repeats, simulate, threads):
     coef, _ = nnls(a * w, np.ones(len(t)))
     startup = min(_startup_seconds(backend) for _ in range(2))
     scale = _md_scale() if backend == "numba" else 1.0
-    busy = busy or machine_busy()
+    busy = others_busy(before, time.perf_counter() - t0)
     key = machine_key(backend, threads)
     return CostModel(backend, startup, *map(float, coef), key=key, busy=busy, md_scale=scale)
 
@@ -221,7 +241,9 @@ def load(backend="auto", recalibrate=False, notify=True, threads=None):
     model = calibrate(backend, threads=threads)
     if model.busy:
         if notify:
-            sys.stderr.write("  the machine is busy: predicted times may be off; the calibration is not cached\n")
+            sys.stderr.write(
+                "  the machine is busy: predicted times may be off; the calibration is not cached\n"
+            )
         return model
     try:
         write_text(path, json.dumps(asdict(model), indent=1) + "\n")

@@ -10,7 +10,7 @@ import hashlib
 import numpy as np
 
 from . import dsmc, theory
-from . import plan as plan_mod
+from . import steps as step_types
 from .tables import COEFFICIENT_NAMES, Table
 
 
@@ -233,18 +233,18 @@ def step_seed(step):
     """The DSMC seed of a step: a hash of its point and seed number, so points draw independent
     streams and a step gives the same run wherever and whenever it runs."""
     text = f"{step.point[0]!r},{step.point[1]!r},{step.point[2]!r}|{step.seed}"
-    if isinstance(step, plan_mod.MDStep):
+    if isinstance(step, step_types.MDStep):
         text += f"|md|{step.packing!r}"
     return int.from_bytes(hashlib.sha256(text.encode()).digest()[:8], "little") >> 1
 
 
 EXECUTORS = {
-    plan_mod.SteadyStep: _steady,
-    plan_mod.CoefficientsStep: _coefficients,
-    plan_mod.RelaxationStep: _relaxation,
-    plan_mod.EvolveStep: _evolve,
-    plan_mod.DSMCStep: _dsmc,
-    plan_mod.MDStep: _md,
+    step_types.SteadyStep: _steady,
+    step_types.CoefficientsStep: _coefficients,
+    step_types.RelaxationStep: _relaxation,
+    step_types.EvolveStep: _evolve,
+    step_types.DSMCStep: _dsmc,
+    step_types.MDStep: _md,
 }
 
 

@@ -4,7 +4,7 @@ Each step is executed by a function of the step alone (execute), which returns i
 the runner merges them in plan order, so the tables do not depend on where or in which order the
 steps ran.  Theory steps run here (vectorised, milliseconds); simulation steps go to an executor
 (executors.py: this process, a process pool or Dask) and each finished one is stored in
-OUT/steps/ (steps.py): a rerun reuses them and runs only the missing ones.  Every output is
+OUT/steps/ (store.py): a rerun reuses them and runs only the missing ones.  Every output is
 written atomically (atomic.py), so an interrupted run never leaves a half-written file.
 """
 
@@ -17,11 +17,12 @@ from concurrent.futures import as_completed
 from pathlib import Path
 
 from . import plan as plan_mod
+from . import steps as step_types
 from .atomic import write_text
 from .execute import execute
 from .executors import SerialExecutor, set_threads
 from .progress import bar as progress_bar
-from .steps import StepStore
+from .store import StepStore
 from .tables import Table
 
 
@@ -62,7 +63,7 @@ def execute_job(step, threads=None):
     return {"tables": tables, "seconds": time.perf_counter() - t0}
 
 
-SIMULATIONS = (plan_mod.DSMCStep, plan_mod.MDStep)
+SIMULATIONS = (step_types.DSMCStep, step_types.MDStep)
 
 
 def _simulate(steps, store, executor, threads, fresh, bar):

@@ -6,6 +6,10 @@ import generated
 
 COEFFICIENT_NAMES = generated.COEFFICIENT_NAMES
 POINT = ("eps_n", "eps_t", "q")
+# the columns a DSMC and an MD step share (one row per step and seed)
+STEADY_MEANS = ("particles", "tau", "discard", "r", "r_err", "r_bias", "cos2", "cos2_err", "cos2_bias",
+                "collisions")  # fmt: skip
+SERIES = ("tau", "T", "R_over_T0", "r", "cos2")
 SCHEMAS = {
     "steady": (
         *POINT,
@@ -30,35 +34,13 @@ SCHEMAS = {
         "log_T",
         "log_R_over_T0",
     ),
-    "dsmc_steady": (
-        *POINT,
-        "seed",
-        "particles",
-        "tau",
-        "discard",
-        "r",
-        "r_err",
-        "r_bias",
-        "cos2",
-        "cos2_err",
-        "cos2_bias",
-        "collisions",
-    ),
-    "dsmc_series": (*POINT, "seed", "tau", "T", "R_over_T0", "r", "cos2"),
+    "dsmc_steady": (*POINT, "seed", *STEADY_MEANS),
+    "dsmc_series": (*POINT, "seed", *SERIES),
     "md_steady": (
         *POINT,
         "packing",
         "seed",
-        "particles",
-        "tau",
-        "discard",
-        "r",
-        "r_err",
-        "r_bias",
-        "cos2",
-        "cos2_err",
-        "cos2_bias",
-        "collisions",
+        *STEADY_MEANS,
         "events",
         "g_cs",
         "g_contact",
@@ -71,7 +53,7 @@ SCHEMAS = {
         "vortex_ratio",
         "bulk",
     ),
-    "md_series": (*POINT, "packing", "seed", "tau", "T", "R_over_T0", "r", "cos2"),
+    "md_series": (*POINT, "packing", "seed", *SERIES),
     "histograms": (*POINT, "seed", "class", "bin_lo", "bin_hi", "density"),
 }
 

@@ -13,7 +13,7 @@ from pathlib import Path
 
 import pytest
 
-from roughgas import cost, execute, executors, plan, runner, scene
+from roughgas import cost, execute, executors, plan, runner, scene, steps
 
 ROOT = Path(__file__).resolve().parent.parent
 SCENE = {
@@ -93,14 +93,14 @@ def test_a_killed_run_resumes_with_identical_results(serial, tmp_path):
 def test_a_failed_step_is_reported_and_the_others_kept(tmp_path, monkeypatch):
     sc = scene.parse(SCENE)
     first = next(s for s in plan.make(sc).steps if s.kind == "dsmc")
-    real = execute.EXECUTORS[plan.DSMCStep]
+    real = execute.EXECUTORS[steps.DSMCStep]
 
     def flaky(step):
         if step.key == first.key:
             raise RuntimeError("worker lost")
         return real(step)
 
-    monkeypatch.setitem(execute.EXECUTORS, plan.DSMCStep, flaky)
+    monkeypatch.setitem(execute.EXECUTORS, steps.DSMCStep, flaky)
     with pytest.raises(runner.RunError, match="(?s)1 of 4 simulation steps failed.*worker lost"):
         runner.run(sc, tmp_path, progress=False)
     assert len(list((tmp_path / "steps").glob("*.json"))) == 3

@@ -266,3 +266,27 @@ def test_md_runs_only_when_asked_for(tmp_path):
     assert all(r[cols.index("g_contact")] > 1.0 and r[cols.index("chaos_gn")] > 0 for r in rows)
     with pytest.raises(scene.SceneError, match="md.packing"):
         scene.parse({**small, "md": {"packing": 0.7}})
+
+
+@pytest.mark.skipif(cost.cpu_seconds() is None, reason="needs /proc/stat")
+def test_busy_machine_detector_counts_others_not_ourselves():
+    """The calibration is not cached when other processes load the cores; its own work never counts."""
+    import os
+    import subprocess
+    import sys
+    import time
+
+    core = 1.0 / (os.cpu_count() or 1)  # one busy core, as a share of the machine
+    before, t0 = cost.cpu_seconds(), time.perf_counter()
+    while time.perf_counter() - t0 < 0.6:  # one core of ours, fully busy: "busy" if it counted
+        pass
+    assert not cost.others_busy(before, time.perf_counter() - t0, share=0.9 * core)
+    spinner = subprocess.Popen([sys.executable, "-c", "while True: pass"])
+    try:
+        time.sleep(0.3)
+        before, t0 = cost.cpu_seconds(), time.perf_counter()
+        time.sleep(0.8)
+        assert cost.others_busy(before, time.perf_counter() - t0, share=0.5 * core)
+    finally:
+        spinner.kill()
+        spinner.wait()

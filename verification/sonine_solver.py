@@ -169,5 +169,3 @@ def steady_states(eps_n, eps_t, q_, levels=(1, 2, 3), **override):
     for level in levels:
         out[level] = steady_state(eps_n, eps_t, q_, level, **override)
     return out
-
-
