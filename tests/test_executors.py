@@ -90,6 +90,42 @@ def test_a_killed_run_resumes_with_identical_results(serial, tmp_path):
     assert reused >= len(finished) and _tables(tmp_path) == _tables(serial)
 
 
+def test_dask_retries_the_step_of_a_killed_worker(tmp_path):
+    """A worker killed while it runs a step: Dask reruns the step elsewhere, nothing is dropped, and
+    the tables are those of a serial run."""
+    pytest.importorskip("dask.distributed")
+    import threading
+
+    long = scene.parse({**SCENE, "dsmc": {**SCENE["dsmc"], "tau": 1500}})  # steps of about 0.5 s
+    runner.run(long, tmp_path / "serial", progress=False)
+    client = executors.dask_client("local", 2)
+    killed, done = [], []
+    try:
+        client.run(executors.set_threads, 1)
+        ex = client.get_executor()
+        job = threading.Thread(
+            target=lambda: done.append(
+                runner.run(long, tmp_path / "dask", progress=False, executor=ex, threads=1)
+            )
+        )
+        job.start()
+        deadline = time.time() + 120
+        while not killed and time.time() < deadline and job.is_alive():
+            busy = [w for w, tasks in client.processing().items() if tasks]
+            if busy:
+                pid = client.run(os.getpid, workers=[busy[0]])[busy[0]]
+                os.kill(pid, signal.SIGKILL)
+                killed.append(pid)
+            time.sleep(0.05)
+        job.join(timeout=180)
+    finally:
+        cluster = client.cluster
+        client.close()
+        cluster.close()
+    assert killed and done, "no worker was killed mid-step, or the run did not finish"
+    assert _tables(tmp_path / "dask") == _tables(tmp_path / "serial")
+
+
 def test_a_failed_step_is_reported_and_the_others_kept(tmp_path, monkeypatch):
     sc = scene.parse(SCENE)
     first = next(s for s in plan.make(sc).steps if s.kind == "dsmc")
