@@ -397,7 +397,9 @@ def report(progress=print, out_dir=ROOT / "reports"):
             " process;"
             " measured is that process's wall time, predicted is `plan`'s total (start-up, imports and kernel"
             f" load {model.startup:.2f} s, plus the steps). The cost model was calibrated on this machine"
-            f" (key {model.key}; cached in {cost.cache_dir()})."
+            f" (key {model.key}; cached in {cost.cache_dir()}). The measured DSMC step of a run also loads"
+            " the compiled kernels (about 0.3 s, in the prediction's start-up term), so at the smallest"
+            " sizes the step columns differ by more than the totals do."
         ),
     ).rows.extend(pr)
     ratios = [r["ratio"] for r in pr]
