@@ -43,20 +43,18 @@ def _dsmc_parser(sub):
 def _run_dsmc(args):
     from .dsmc import simulate
 
-    res = simulate(
-        args.eps_n,
-        args.eps_t,
-        args.q,
-        particles=args.particles,
-        tau=args.tau,
-        discard=args.discard,
-        seed=args.seed,
-        r0=args.r0,
-        omega_zero=args.omega_zero,
-        step=args.step,
-        backend=args.backend,
-    )
+    res = simulate(*_gas(args), **_run_args(args), backend=args.backend)
     return _report(res, args.json, DSMC_KEYS)
+
+
+def _gas(args):
+    return args.eps_n, args.eps_t, args.q
+
+
+def _run_args(args):
+    """The options the DSMC and the MD share (_run_options)."""
+    keys = ("particles", "tau", "discard", "seed", "r0", "omega_zero", "step")
+    return {k: getattr(args, k) for k in keys}
 
 
 COMMON_KEYS = ("r", "r_err", "cos2", "cos2_err", "collisions", "tau", "wall_s", "particles", "seed")
@@ -108,23 +106,9 @@ def _warn_unreliable(res):
 
 
 def _run_md(args):
-
     from .md import simulate
 
-    res = simulate(
-        args.eps_n,
-        args.eps_t,
-        args.q,
-        particles=args.particles,
-        packing=args.packing,
-        tau=args.tau,
-        discard=args.discard,
-        seed=args.seed,
-        r0=args.r0,
-        omega_zero=args.omega_zero,
-        step=args.step,
-        observe=("r", "cos2", "g_contact"),
-    )
+    res = simulate(*_gas(args), **_run_args(args), packing=args.packing, observe=("r", "cos2", "g_contact"))
     return _report(res, args.json, MD_KEYS)
 
 

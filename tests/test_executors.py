@@ -84,7 +84,7 @@ def test_a_killed_run_resumes_with_identical_results(serial, tmp_path):
     os.killpg(proc.pid, signal.SIGKILL)
     proc.wait()
     finished = {p.name for p in steps.glob("*.json")}
-    assert 1 <= len(finished) and not (tmp_path / "results.json").exists()
+    assert len(finished) >= 1 and not (tmp_path / "results.json").exists()
     res = runner.run(scene.parse(SCENE), tmp_path, progress=False)
     reused = sum(t["reused"] for t in res["timings"])
     assert reused >= len(finished) and _tables(tmp_path) == _tables(serial)
