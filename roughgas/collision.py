@@ -11,22 +11,17 @@ import numpy as np
 from .parameters import etas
 
 
-def eta_n_of(eps_n):
-    """eta_n = (1 + eps_n)/2, eq. (def_etaeta): the one map, roughgas.parameters.etas."""
-    return etas(eps_n, 0.0, 1.0)[0]
-
-
-def eta_t_of(eps_t, q, one_minus_eps_t=None):
-    """eta_t = (q/2)(1 - eps_t)/(1 + q), eq. (def_etaeta): the one map, roughgas.parameters.etas."""
-    return etas(0.5, eps_t, q, one_minus_eps_t)[1]
-
-
 def collide(v1, v2, w1, w2, n, eps_n, eps_t, q, a=1.0):
     """Post-collision (v1', v2', w1', w2') for unit normals n (shape (..., 3)), eq. (3).
 
     n points from particle 2 to particle 1; a collision needs n.(v1 - v2) < 0.
     """
     en, et, _ = etas(eps_n, eps_t, q)
+    return collide_eta(v1, v2, w1, w2, n, en, et, q, a)
+
+
+def collide_eta(v1, v2, w1, w2, n, en, et, q, a=1.0):
+    """eq. (3) as `collide`, given eta_n = en and eta_t = et of eq. (def_etaeta)."""
     g = v1 - v2 + a * np.cross(n, w1 + w2)  # eq. (1)
     gn = np.sum(g * n, axis=-1, keepdims=True)
     delta = et * g + (en - et) * gn * n  # eq. (def_delta)

@@ -10,7 +10,8 @@ import numpy as np
 import pytest
 
 from roughgas import dsmc, theory
-from roughgas.dsmc import engines, initial_state
+from roughgas.dsmc import backends as engines
+from roughgas.sim import Gas, initial_state
 
 Z = 4.0
 BACKENDS = ["numba", "numpy"] if engines.HAVE_NUMBA else ["numpy"]
@@ -18,7 +19,7 @@ BACKENDS = ["numba", "numpy"] if engines.HAVE_NUMBA else ["numpy"]
 
 def _engine(backend, eps_n, eps_t, q, n=4096, seed=0, r0=1.0):
     v, w = initial_state(np.random.default_rng(seed), n, q, r0)
-    return engines.make_engine(backend, v, w, seed + 1, eps_n, eps_t, q, True)
+    return engines.make_engine(backend, v, w, seed + 1, Gas.of(eps_n, eps_t, q), True)
 
 
 def _totals(eng, q):

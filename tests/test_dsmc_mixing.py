@@ -11,8 +11,9 @@ import numpy as np
 import pytest
 
 from roughgas import dsmc, theory
-from roughgas.dsmc import checks, engines
-from roughgas.dsmc.driver import initial_state
+from roughgas.dsmc import backends as engines
+from roughgas.dsmc import checks
+from roughgas.sim import Gas, initial_state
 
 BACKENDS = ["numba", "numpy"] if engines.HAVE_NUMBA else ["numpy"]
 SIZES = [2, 3, 7, 255, 1023, 2047, 2048, 2049, 3071, 4095, 4097, 10007, 7 * 2048 - 1, 7 * 2048 + 1, 250001]
@@ -21,7 +22,7 @@ SIZES = [2, 3, 7, 255, 1023, 2047, 2048, 2049, 3071, 4095, 4097, 10007, 7 * 2048
 def _tagged_engine(backend, n):
     v = np.zeros((n, 3))
     v[:, 0] = np.arange(n)  # the particle's id rides in v_x: mixing with shift 0, scale 1 copies it
-    return engines.make_engine(backend, v, np.zeros((n, 3)), 1, 0.9, 0.5, 0.4, True)
+    return engines.make_engine(backend, v, np.zeros((n, 3)), 1, Gas.of(0.9, 0.5, 0.4), True)
 
 
 def _cell_of_rows(bounds, n):
@@ -67,7 +68,7 @@ def test_cell_flow_stays_statistical_and_clock_counts_collisions(backend, n):
 
 def _dummy():
     v, w = initial_state(np.random.default_rng(0), 8, 0.4)
-    return v, w, 1, 0.9, 0.5, 0.4
+    return v, w, 1, Gas.of(0.9, 0.5, 0.4)
 
 
 class _FrozenTail(engines.NumpyEngine):

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from roughgas import dsmc, theory
-from roughgas.dsmc import engines
+from roughgas.dsmc import backends as engines
 from verification import dsmc_validation as dv
 
 Z = 4.0

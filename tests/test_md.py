@@ -16,8 +16,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from roughgas import collision, dsmc, md
-from roughgas.dsmc.driver import initial_state
+from roughgas import collision, dsmc, md, sim
+from roughgas.sim import Gas, initial_state
 
 pytestmark = pytest.mark.skipif(not md.HAVE_NUMBA, reason="the MD needs numba")
 
@@ -31,7 +31,7 @@ ROOT = Path(__file__).resolve().parent.parent
 def _gas(n, phi, eps_n=0.8, eps_t=0.5, q=0.4, seed=0, cell=None):
     """A started State (positions by RSA or lattice, Maxwellian v and omega, calendar built)."""
     rng = np.random.default_rng(seed)
-    s = initial.build(rng, n, phi, eps_n, eps_t, q, eps_t != 1.0, cell)
+    s = initial.build(rng, n, phi, Gas.of(eps_n, eps_t, q), eps_t != 1.0, cell)
     v, w = initial_state(rng, n, q)
     initial.set_velocities(s, v, w)
     return s
@@ -58,7 +58,7 @@ def test_collision_at_contact(eps_n, eps_t):
     q = 0.4
     rng = np.random.default_rng(3)
     s = state.allocate(
-        2, 50.0, 10, float(collision.eta_n_of(eps_n)), float(collision.eta_t_of(eps_t, q)), 1 / q, 0.0, True
+        2, 50.0, 10, Gas.of(eps_n, eps_t, q).eta_n, Gas.of(eps_n, eps_t, q).eta_t, 1 / q, 0.0, True
     )
     for _ in range(20):
         n = rng.normal(size=3)
@@ -251,7 +251,7 @@ def test_series_histograms_and_spatial_observables():
         observe=md.OBSERVABLES,
     )
     s = res.series
-    assert len(s["tau"]) == res.sweeps + 1 and s["r"][0] == 0.0 and s["r"][-1] > 0
+    assert len(s["tau"]) == res.intervals + 1 and s["r"][0] == 0.0 and s["r"][-1] > 0
     assert all(len(v) == len(s["tau"]) for v in s.values())
     assert np.all(np.diff(s["t"]) > 0) and s["T"][-1] < 1.0 and s["T"][0] == pytest.approx(1.0)
     assert np.mean(s["cos2"][1:5]) < 1 / 3  # tennis-ball start (Fig. 7)
@@ -287,8 +287,9 @@ def test_cli_md_json():
     assert out.returncode == 0, out.stderr
     (line,) = out.stdout.strip().splitlines()
     res = json.loads(line)
-    dsmc_keys = set(dsmc.DSMCResult.__dataclass_fields__)
-    assert dsmc_keys <= set(res), dsmc_keys - set(res)
+    shared = set(sim.SimResult.__dataclass_fields__)  # the keys both simulators honour
+    assert shared <= set(res), shared - set(res)
+    assert not {"sweeps", "truncated_pairs", "clock_drift", "bulk_ratio_max"} & set(res)  # the DSMC's own
     for k in ("events", "events_per_s", "g_contact", "max_overlap", "packing"):
         assert res[k] is not None, k
     assert res["packing"] == 0.02 and res["max_overlap"] < 1e-10 and res["tau"] >= 3

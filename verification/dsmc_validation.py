@@ -10,7 +10,7 @@ import math
 
 import numpy as np
 
-from roughgas import budget, dsmc, theory
+from roughgas import budget, dsmc, sim, theory
 
 POINTS = [(0.7, 0.5, 0.4), (0.9, 0.0, 0.4), (0.9, -0.5, 0.4), (0.5, -0.5, 0.2), (0.95, 0.7, 2 / 3)]
 SIZES = [2_000, 100_000, 300_000, 1_000_000, 250_001]  # 250001: odd, and 250001 mod 2048 < 1024
@@ -44,7 +44,7 @@ def steady_run(point, particles, seed, backend="auto", window=None, step=0.5, cu
 
 def _steady_run(point, particles, seed, backend, window, step, cumulants):
     r0, discard, window, rel = run_length(point, particles, window)
-    observe = ("r", "cos2", *(dsmc.driver.CUMULANTS if cumulants else ()))
+    observe = ("r", "cos2", *(sim.CUMULANTS if cumulants else ()))
     res = dsmc.simulate(
         *point,
         particles=particles,

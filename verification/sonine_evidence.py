@@ -24,7 +24,8 @@ import sympy as sp
 
 from derivation import sonine as so
 from derivation.model import eta_n, eta_t, q, r
-from roughgas.collision import collide, eta_n_of, eta_t_of
+from roughgas.collision import collide
+from roughgas.parameters import etas
 
 from . import montecarlo as mc
 
@@ -147,7 +148,7 @@ def mc_evidence(levels=(1, 2, 3), points=MC_POINTS, samples=4_000_000, chunks=40
         coeffs = {k: MC_COEFFS[k] for k in terms}
         names = ["v2", "o2"] + [so.MOMENT[t][1] for t in terms]
         for n_, (en, et, q_, r_) in enumerate(points):
-            values = {eta_n: float(eta_n_of(en)), eta_t: float(eta_t_of(et, q_)), q: q_, r: r_}
+            values = {eta_n: float(etas(en, et, q_)[0]), eta_t: float(etas(en, et, q_)[1]), q: q_, r: r_}
             values.update({so.COEFFICIENTS[k]: v for k, v in coeffs.items()})
             chunk = mc_rates(en, et, q_, r_, coeffs, weight == "product", seed + n_, samples, chunks)
             for k in names:

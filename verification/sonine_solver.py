@@ -14,7 +14,7 @@ from scipy.optimize import root
 
 from derivation import sonine as so
 from derivation.model import eta_n, eta_t, q, r
-from roughgas.collision import eta_n_of, eta_t_of
+from roughgas.parameters import etas
 
 NAMES = ("a20", "a02", "a11", "a00", "b10", "b01")
 
@@ -104,7 +104,7 @@ def continuation(eps_n, eps_t, q_, level, max_steps=4000, **override):
         steps += 1
         t = min(1.0, s + ds)
         en_, et_ = 1.0 + t * (eps_n - 1.0), -1.0 + t * (eps_t + 1.0)
-        f = _residual(spec, float(eta_n_of(en_)), float(eta_t_of(et_, q_)), q_)[1]
+        f = _residual(spec, *map(float, etas(en_, et_, q_)[:2]), q_)[1]
         y_new, resid, ok = _solve(f, y)
         if ok and _admissible(names, y_new) and np.max(np.abs(y_new - y)) < 0.25:
             y, s = y_new, t
@@ -115,7 +115,7 @@ def continuation(eps_n, eps_t, q_, level, max_steps=4000, **override):
                 note = f"branch from (1, -1) lost at eps_n = {1 + s * (eps_n - 1):.4f}, "
                 note += f"eps_t = {-1 + s * (eps_t + 1):.4f}"
                 break
-    f = _residual(spec, float(eta_n_of(eps_n)), float(eta_t_of(eps_t, q_)), q_)[1]
+    f = _residual(spec, *map(float, etas(eps_n, eps_t, q_)[:2]), q_)[1]
     return _summary(names, y, f, s >= 1.0, note, "continuation")
 
 
@@ -133,7 +133,7 @@ def steady_state(eps_n, eps_t, q_, level, tau_max=20000.0, blowup=50.0, **overri
 
     from roughgas import theory
 
-    en, et = float(eta_n_of(eps_n)), float(eta_t_of(eps_t, q_))
+    en, et = map(float, etas(eps_n, eps_t, q_)[:2])
     names, f = _residual(_spec(level, override), en, et, q_)
     r0 = float(theory.steady_state(eps_n, eps_t, q_, method="exact").r)
     y0 = np.zeros(1 + len(names))

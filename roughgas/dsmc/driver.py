@@ -11,91 +11,29 @@ checks.py are tested every sweep; a run that breaks one raises SelfCheckError.
 
 import math
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
 from .. import parameters, statistics
 from ..progress import bar as progress_bar
+from ..sim import CUMULANTS, OBSERVABLES, Gas, SimResult, histograms, initial_state
 from . import checks
-from .engines import candidate_rate, make_engine
+from .backends import candidate_rate, make_engine
 from .memory import check_memory
 
-OBSERVABLES = ("T", "R", "r", "cos2", "a20", "a02", "a11", "cw2")
-CUMULANTS = ("a20", "a02", "a11", "cw2")  # fourth-degree cumulants of Santos et al. and <(c.w)^2>
 
 
-@dataclass
-class DSMCResult:
-    """Means over tau in [discard, tau] with standard errors, plus requested extras."""
+@dataclass(kw_only=True)
+class DSMCResult(SimResult):
+    """The shared keys (sim.SimResult; samples = sweeps in the window, step = tau per sweep) plus
+    the DSMC's own."""
 
-    eps_n: float
-    eps_t: float
-    q: float
-    particles: int
-    seed: int
-    tau: float  # final tau reached (>= requested)
-    discard: float
-    r: float | None
-    r_err: float | None
-    cos2: float | None
-    cos2_err: float | None
-    collisions: int
-    collisions_per_particle: float
     sweeps: int
-    wall_s: float
-    backend: str
-    step: float  # tau per sweep
     truncated_pairs: int  # candidates whose acceptance exceeded 1 (speed grew past the majorant)
-    samples: int  # sweeps inside the averaging window
-    log_T: float  # ln T(tau)/T(0)
-    cells: int
+    cells: int  # collision cells
     bulk_ratio_max: float  # max over sweeps of chi2/dof of the cells' centre-of-mass motion
     clock_drift: float  # |collisions per particle / tau - 1| at the end
-    errors: dict = field(default_factory=dict)  # per observable: tau_int, effective samples, method
-    cumulants: dict | None = None  # a20, a02, a11, cw2 and their *_err, when observed
-    series: dict | None = None  # tau, T, R, r, cos2, bulk at every sweep (T, R relative to T(0))
-    histograms: dict | None = None
-
-    def as_dict(self):
-        d = dict(self.__dict__)
-        for k in ("series", "histograms"):
-            if d[k] is not None:
-                d[k] = {kk: (vv.tolist() if isinstance(vv, np.ndarray) else vv) for kk, vv in d[k].items()}
-        return d
-
-
-def histograms(v, w, bins=20):
-    """f(|cos theta|) for all, fast and slow particles (Sec. V.C): fast = top third of |v| and of
-    |omega|, slow = bottom third of both.  Densities on [0, 1]; particles with v or omega = 0 are left out."""
-    sv, sw = np.linalg.norm(v, axis=1), np.linalg.norm(w, axis=1)
-    ok = (sv > 0) & (sw > 0)
-    cos = np.abs(np.einsum("ij,ij->i", v[ok], w[ok])) / (sv[ok] * sw[ok])
-    sv, sw = sv[ok], sw[ok]
-    n = len(sv)
-    lo_v, hi_v = np.partition(sv, [n // 3, (2 * n) // 3])[[n // 3, (2 * n) // 3]]
-    lo_w, hi_w = np.partition(sw, [n // 3, (2 * n) // 3])[[n // 3, (2 * n) // 3]]
-    classes = {
-        "all": np.ones(n, bool),
-        "fast": (sv >= hi_v) & (sw >= hi_w),
-        "slow": (sv <= lo_v) & (sw <= lo_w),
-    }
-    edges = np.linspace(0.0, 1.0, bins + 1)
-    out = {"edges": edges}
-    for k, m in classes.items():
-        counts, _ = np.histogram(cos[m], bins=edges)
-        out[k] = counts.astype(float)
-        out[k + "_count"] = int(m.sum())
-    return out
-
-
-def initial_state(rng, particles, q, r0=1.0, omega_zero=False):
-    """v ~ Maxwell with T = 1 and zero momentum; omega ~ Maxwell with R = r0 T (I = q), or 0."""
-    v = rng.normal(size=(particles, 3))
-    v -= v.mean(axis=0)
-    v /= np.sqrt(np.mean(np.einsum("ij,ij->i", v, v)) / 3.0)
-    w = np.zeros((particles, 3)) if omega_zero else rng.normal(scale=math.sqrt(r0 / q), size=(particles, 3))
-    return v, w
 
 
 class _Moments:
@@ -154,14 +92,14 @@ def simulate(
     for bad input or a size that does not fit in memory, and checks.SelfCheckError when a
     run-time invariant fails.
     """
-    parameters.check(eps_n, eps_t, q)  # ValueError naming the parameter
-    eps_n, eps_t, q = float(eps_n), float(eps_t), float(q)
+    gas = Gas.of(eps_n, eps_t, q)  # ValueError naming the parameter
+    q = gas.q
     parameters.check_run(particles, tau, discard, step, r0, observe, OBSERVABLES, step_max=2.0)
     check_memory(particles, histogram=histogram)
-    spin_needed = eps_t != 1.0 or bool({"R", "r", "cos2"} & set(observe)) or series or histogram
+    spin_needed = not gas.smooth or bool({"R", "r", "cos2"} & set(observe)) or series or histogram
     rng = np.random.default_rng(seed)
     v, w = initial_state(rng, particles, q, r0, omega_zero or r0 == 0.0)
-    eng = make_engine(backend, v, w, int(rng.integers(2**62)), eps_n, eps_t, q, spin_needed)
+    eng = make_engine(backend, v, w, int(rng.integers(2**62)), gas, spin_needed)
     cumulants = [k for k in CUMULANTS if k in observe]
     level = 2 if cumulants else 1 if ("cos2" in observe or series) else 0
     steady = [k for k in ("r", "cos2", *CUMULANTS) if k in observe]
@@ -210,8 +148,8 @@ def simulate(
     wall = time.perf_counter() - t0
     stats = {k: statistics.mean_error(samples[k]) for k in steady}
     return DSMCResult(
-        eps_n=eps_n,
-        eps_t=eps_t,
+        eps_n=gas.eps_n,
+        eps_t=gas.eps_t,
         q=q,
         particles=particles,
         seed=seed,

@@ -1,26 +1,12 @@
 """Memory of a DSMC run, estimated before anything is allocated."""
 
-import os
+from ..sim.memory import BASE_BYTES, available_bytes
+
+__all__ = ["BASE_BYTES", "available_bytes", "check_memory", "estimate_bytes"]
 
 BYTES_PER_PARTICLE = 96  # v, w and their mixing buffers: 4 x 3 float64
 INIT_BYTES_PER_PARTICLE = 40  # temporaries of the initial state (one N x 3 draw, |v|^2)
 HISTOGRAM_BYTES_PER_PARTICLE = 64  # |v|, |omega|, cos, masks at the end
-BASE_BYTES = 300 * 2**20  # interpreter, numpy, scipy, numba
-
-
-def available_bytes():
-    """MemAvailable of /proc/meminfo, else the physical memory; None if unknown."""
-    try:
-        with open("/proc/meminfo") as fh:
-            for line in fh:
-                if line.startswith("MemAvailable:"):
-                    return int(line.split()[1]) * 1024
-    except OSError:
-        pass
-    try:
-        return os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES")
-    except (ValueError, OSError, AttributeError):
-        return None
 
 
 def estimate_bytes(particles, histogram=False):

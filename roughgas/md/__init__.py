@@ -22,9 +22,9 @@ except ImportError:  # the MD has no numpy fallback
 if HAVE_NUMBA:
     from .driver import OBSERVABLES, simulate
 else:
-    from ..dsmc.driver import OBSERVABLES as _DSMC
+    from ..sim import OBSERVABLES as _SHARED
 
-    OBSERVABLES = _DSMC + ("pressure", "g_contact", "density", "vortex", "chaos")
+    OBSERVABLES = _SHARED + ("pressure", "g_contact", "density", "vortex", "chaos")
 
     def simulate(*args, **kwargs):
         """Unavailable: the MD runs its event loop in numba."""

@@ -13,7 +13,7 @@
 
 import math
 
-from ..dsmc.checks import SelfCheckError
+from ..sim import SelfCheckError
 from .state import EVENT_CAP, NO_EVENTS, TIME_REVERSED
 
 OVERLAP_TOL = 1e-10  # in units of a

@@ -14,8 +14,8 @@ import time
 import numpy as np
 
 from .. import parameters
-from ..dsmc.driver import OBSERVABLES as DSMC_OBSERVABLES
-from ..dsmc.driver import histograms, initial_state
+from ..sim import OBSERVABLES as SHARED_OBSERVABLES
+from ..sim import Gas, histograms, initial_state
 from ..progress import bar as progress_bar
 from . import checks, initial, observables
 from .cells import events_per_collision
@@ -47,7 +47,7 @@ from .state import (
 )
 
 SPATIAL = ("pressure", "g_contact", "density", "vortex", "chaos")
-OBSERVABLES = DSMC_OBSERVABLES + SPATIAL
+OBSERVABLES = SHARED_OBSERVABLES + SPATIAL
 CUMULANTS = ("a20", "a02", "a11", "cw2")
 CAP_PER_COLLISION = 200.0  # event cap of an interval, times its expected events per collision
 CHAOS_PAIRS = 100_000  # random pairs of the molecular-chaos reference
@@ -179,12 +179,12 @@ def warm():
         simulate(0.9, 0.5, 0.4, particles=64, packing=0.05, tau=1.0, observe=OBSERVABLES, melt=1.0)
 
 
-def _prepare(eps_n, eps_t, q, particles, packing, seed, r0, omega_zero, melt, cell, chaos):
+def _prepare(gas, particles, packing, seed, r0, omega_zero, melt, cell, chaos):
     """Build, melt and start the gas; returns (_Run, melt collisions per particle, melt seconds)."""
     warm()
     rng = np.random.default_rng(seed)
-    conservative = eps_n == 1.0 and abs(eps_t) == 1.0
-    s = initial.build(rng, particles, packing, eps_n, eps_t, q, eps_t != 1.0, cell)
+    q, conservative = gas.q, gas.conservative
+    s = initial.build(rng, particles, packing, gas, not gas.smooth, cell)
     melt = initial.default_melt(packing) if melt is None else melt
     t0 = time.perf_counter()
     v_melt, _ = initial_state(rng, particles, q)
@@ -228,13 +228,13 @@ def simulate(
     cost model of cells.py).  Raises ValueError for bad input and MDSelfCheckError when an
     invariant fails.
     """
-    parameters.check(eps_n, eps_t, q)
-    eps_n, eps_t, q = float(eps_n), float(eps_t), float(q)
+    gas = Gas.of(eps_n, eps_t, q)  # ValueError naming the parameter
+    q = gas.q
     _check_inputs(particles, tau, discard, step, r0, observe, melt)
     initial.check_packing(packing, particles)
     _need_numba()
     args = (particles, packing, seed, r0, omega_zero, melt, cell, "chaos" in observe)
-    run, melted, melt_s = _prepare(eps_n, eps_t, q, *args)
+    run, melted, melt_s = _prepare(gas, *args)
     win = Window(discard, observe, series)
     pairs = "g_contact" in observe
     modes = bool({"density", "vortex"} & set(observe))
@@ -261,8 +261,8 @@ def simulate(
     final = run.spatial(True, False, False)  # the closing overlap scan
     return win.result(
         run,
-        eps_n=eps_n,
-        eps_t=eps_t,
+        eps_n=gas.eps_n,
+        eps_t=gas.eps_t,
         seed=seed,
         step=step,
         wall=wall,

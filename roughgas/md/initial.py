@@ -14,8 +14,7 @@ import math
 import numpy as np
 from numba import njit
 
-from ..collision import eta_n_of, eta_t_of
-from ..dsmc.memory import BASE_BYTES, available_bytes
+from ..sim.memory import BASE_BYTES, available_bytes
 from . import cells, events, scheduler, state
 from .dynamics import rebase
 from .observables import g_carnahan_starling
@@ -139,17 +138,17 @@ def check_memory(particles, nc, available=None):
         )
 
 
-def build(rng, particles, packing, eps_n, eps_t, q, spin, cell=None):
+def build(rng, particles, packing, gas, spin, cell=None):
     """A State with lattice positions, Maxwellian velocities (T = 1) and an empty calendar."""
     box = box_side(particles, packing)
     density = particles / box**3
     g = g_carnahan_starling(packing)
     nc = cells.choose(box, density, g, SIGMA, cell)
     check_memory(particles, nc)
-    conservative = eps_n == 1.0 and abs(eps_t) == 1.0  # no dissipation, no collapse: no TC
+    conservative = gas.conservative  # no dissipation, no collapse: no TC
     t_c = 0.0 if conservative else TC_FRACTION * mean_free_time(density, g)
     s = state.allocate(
-        particles, box, nc, float(eta_n_of(eps_n)), float(eta_t_of(eps_t, q)), 1.0 / q, t_c, spin
+        particles, box, nc, gas.eta_n, gas.eta_t, 1.0 / gas.q, t_c, spin
     )
     s.p[:, :3] = positions(rng, particles, box, packing)
     s.p[:, T_LAST] = -math.inf

@@ -1,11 +1,12 @@
-"""MDResult (the DSMC's keys plus the MD's own) and the sampling window that fills it."""
+"""MDResult (the shared keys of sim.SimResult plus the MD's own) and the sampling window that fills it."""
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
 from .. import statistics
+from ..sim import SimResult
 from . import observables
 from .state import I_NC, P_BOX, P_ELL, T_COLL
 
@@ -14,39 +15,14 @@ SPATIAL_KEYS = ("g_contact", "g_contact_all", "density_ratio", "vortex_ratio", "
 PER_INTERVAL = ("g_collisions", "pressure", "chaos_gn", "chaos_v12")
 
 
-@dataclass
-class MDResult:
-    """Means over tau in [discard, tau] with standard errors (statistics.mean_error), plus extras.
+@dataclass(kw_only=True)
+class MDResult(SimResult):
+    """The shared keys (sim.SimResult; samples = sampling steps in the window, step = tau between
+    them, backend = "numba") plus the MD's own."""
 
-    The DSMC's keys keep their meaning where they have one: sweeps = sampling steps, step = tau
-    per step, cells = cells of the cell list, bulk_ratio_max = the largest coarse-box bulk ratio
-    (None unless measured), truncated_pairs = 0 and clock_drift = 0 (tau is counted, not integrated).
-    """
-
-    eps_n: float
-    eps_t: float
-    q: float
-    particles: int
-    seed: int
-    tau: float
-    discard: float
-    r: float | None
-    r_err: float | None
-    cos2: float | None
-    cos2_err: float | None
-    collisions: int
-    collisions_per_particle: float
-    sweeps: int
-    wall_s: float
-    backend: str
-    step: float
-    truncated_pairs: int
-    samples: int
-    log_T: float
-    cells: int
-    bulk_ratio_max: float | None
-    clock_drift: float
-    # the MD's own
+    intervals: int  # sampling steps of the whole run
+    cell_list: int  # cells of the cell list
+    coarse_bulk_max: float | None  # the largest coarse-box bulk ratio (None unless measured)
     packing: float
     box: float  # side of the periodic cube, units of a
     cell_side: float
@@ -76,17 +52,6 @@ class MDResult:
     spatial: dict | None  # g_contact_all (all pairs), density_ratio, vortex_ratio, longitudinal_ratio, bulk
     chaos: dict | None  # chaos_gn (1 under molecular chaos), chaos_v12 (0 under it) (+ _err)
     energy_drift: float | None  # relative, conservative runs only
-    errors: dict = field(default_factory=dict)
-    cumulants: dict | None = None
-    series: dict | None = None
-    histograms: dict | None = None
-
-    def as_dict(self):
-        d = dict(self.__dict__)
-        for k in ("series", "histograms"):
-            if d[k] is not None:
-                d[k] = {kk: (vv.tolist() if isinstance(vv, np.ndarray) else vv) for kk, vv in d[k].items()}
-        return d
 
 
 class Window:
@@ -172,16 +137,14 @@ class Window:
             cos2_err=err("cos2"),
             collisions=coll,
             collisions_per_particle=2.0 * coll / n,
-            sweeps=self.steps,
+            intervals=self.steps,
             wall_s=wall,
             backend="numba",
             step=step,
-            truncated_pairs=0,
             samples=len(next(iter(self.samples[k] for k in self.steady), [])) if self.steady else 0,
             log_T=run.log_T,
-            cells=int(s.iprm[I_NC]) ** 3,
-            bulk_ratio_max=self.bulk_max,
-            clock_drift=0.0,
+            cell_list=int(s.iprm[I_NC]) ** 3,
+            coarse_bulk_max=self.bulk_max,
             packing=run.packing,
             box=box,
             cell_side=float(s.prm[P_ELL]),

@@ -11,8 +11,7 @@ import math
 
 import numpy as np
 
-from ..collision import collide
-from ..parameters import etas
+from ..collision import collide_eta
 
 try:
     from . import kernels
@@ -54,7 +53,7 @@ class NumbaEngine:
     name = "numba"
     _warm = False
 
-    def __init__(self, v, w, seed, eps_n, eps_t, q, spin):
+    def __init__(self, v, w, seed, gas, spin):
         if not NumbaEngine._warm:
             kernels.warm(MOMENTS)
             NumbaEngine._warm = True
@@ -69,8 +68,7 @@ class NumbaEngine:
         self._counts = np.zeros((self.ncell, 2), dtype=np.int64)
         self.cell_mom = np.zeros((self.ncell, MOMENTS))
         self._rng = np.random.default_rng(seed)
-        self.eta_n, self.eta_t, self.inv_q = (float(e) for e in etas(eps_n, eps_t, q))
-        self.inv_q = 1.0 / self.inv_q
+        self.eta_n, self.eta_t, self.inv_q = gas.eta_n, gas.eta_t, 1.0 / gas.q
         self.spin = bool(spin)
         serial = self.ncell == 1
         self._mix = kernels.mix_cells_serial if serial else kernels.mix_cells
@@ -163,10 +161,10 @@ class NumpyEngine:
     CELL = 512
     blocks = None  # fully mixed: no memory of the previous cells
 
-    def __init__(self, v, w, seed, eps_n, eps_t, q, spin):
+    def __init__(self, v, w, seed, gas, spin):
         self.v, self.w = v, w
         self._rng = np.random.default_rng(seed)
-        self.eps_n, self.eps_t, self.q, self.spin = eps_n, eps_t, q, bool(spin)
+        self.gas, self.spin = gas, bool(spin)
         self.ncell = cell_count(v.shape[0], self.CELL)
         self.bounds = even_bounds(v.shape[0], self.ncell)
         self.cell_mom = np.zeros((self.ncell, MOMENTS))
@@ -202,8 +200,8 @@ class NumpyEngine:
                 continue
             ia, ja = i[acc], j[acc]
             n = sample_normals(rng, dv[acc] / s[acc][:, None])
-            v1, v2, w1, w2 = collide(
-                self.v[ia], self.v[ja], self.w[ia], self.w[ja], n, self.eps_n, self.eps_t, self.q
+            v1, v2, w1, w2 = collide_eta(
+                self.v[ia], self.v[ja], self.w[ia], self.w[ja], n, self.gas.eta_n, self.gas.eta_t, self.gas.q
             )
             self.v[ia], self.v[ja] = v1, v2
             if self.spin:
