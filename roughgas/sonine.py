@@ -23,7 +23,7 @@ from scipy.integrate import solve_ivp
 
 import generated
 
-from . import parameters
+from . import coefficients, fixed_point, parameters
 
 LEVELS = (1, 2, 3)
 BASE = ("a20", "a02", "a11", "a00")
@@ -135,19 +135,18 @@ def steady_state(eps_n, eps_t, q, *, level, missing="raise"):
     missing="raise" raises ValueError where a point has no physical root (naming how many and the
     first); missing="nan" returns NaN there, with .physical False.
     """
-    from . import theory
-
     _check_level(level)
     if missing not in ("raise", "nan"):
         raise ValueError(f"missing must be 'raise' or 'nan'; got {missing!r}")
-    p = parameters.accurate(eps_n, eps_t, q)
+    c, p = coefficients.scaled(eps_n, eps_t, q)
     shape = p["q"].shape
     if np.any(p["smooth"]):
         raise ValueError("sonine steady_state: eps_t = 1 (smooth spheres) has no steady state; use eps_t < 1")
     eta = tuple(np.ravel(p[k]).astype(float) for k in ("eta_n", "eta_t", "q"))
-    seed = theory.steady_state(eps_n, eps_t, q, method="exact")
+    le = p["log_eta_t"]
+    seed, _ = fixed_point.exact(c, le, fixed_point.log_r_inf(c, le))  # the paper's exact fixed point
     y = np.zeros((1 + len(TERMS[level]), eta[0].size))
-    y[0] = np.ravel(np.broadcast_to(seed.log_r, shape))
+    y[0] = np.ravel(np.broadcast_to(seed, shape))
     y, norm = _solve(level, eta, y)
     ok = _physical(level, eta, y, norm)
     if missing == "raise" and not ok.all():

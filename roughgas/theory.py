@@ -17,7 +17,8 @@ from scipy.integrate import solve_ivp
 import generated
 
 from . import coefficients as coeffs
-from . import parameters
+from . import parameters, sonine
+from .fixed_point import exact, log_r_inf, pq
 
 _METHODS = ("linear", "exact", "sonine")
 _SOURCES = coeffs.SOURCES
@@ -84,57 +85,6 @@ class SteadyState(_Result):
         return ["r", "log_r", "x", "cos2"]
 
 
-def log_r_inf(c, log_eta_t):
-    """ln r_inf^(0) of eq. (93): r = exp(asinh u), u = u_scaled / eta_t^2, evaluated in logs
-    where |u| is huge (asinh u = sign(u) (ln 2|u| + O(u^-2)))."""
-    uh = generated.u_scaled(c["A"], c["C"], c["Bh"])["u"]
-    zero = uh == 0.0
-    log_abs_u = np.log(np.where(zero, 1.0, np.abs(uh))) - 2.0 * log_eta_t
-    big = log_abs_u > 300.0
-    small = np.sign(uh) * np.exp(np.minimum(log_abs_u, 300.0))
-    lr = np.where(big, np.sign(uh) * (np.log(2.0) + log_abs_u), np.arcsinh(small))
-    return np.where(zero, 0.0, lr)
-
-
-def _pq(log_r, log_eta_t):
-    """P = r eta_t^2 and Q = eta_t^2 / r, finite where r itself is not."""
-    return np.exp(log_r + 2.0 * log_eta_t), np.exp(2.0 * log_eta_t - log_r)
-
-
-def _x_on_riccati_root(c, P, Q):
-    """The stable root of dx/dtau = 0 at fixed r (eqs. 92, 97a): x = -2 a0/(a1 + D), accurate
-    even where x is tiny (no 1 - s cancellation)."""
-    a = generated.riccati_scaled(P, Q, **c)
-    return generated.riccati_solution(a["a0"], a["a1"], a["a2"])["x_inf"]
-
-
-def _exact_fixed_point(c, log_eta_t, lr0, iterations=80):
-    """Physical root of eqs. (88) = (92) = 0: Newton in ln r on dr/dtau = 0, with x at each r the
-    stable root of dx/dtau = 0 (continuous with the linear root; r = 1, x = 0 at the elastic,
-    perfectly rough point)."""
-
-    def residual(lr):
-        P, Q = _pq(lr, log_eta_t)
-        x = _x_on_riccati_root(c, P, Q)
-        return generated.scaled_rates(x, P, Q, **c)["dlnr"], x
-
-    lr = np.array(lr0, dtype=float)
-    for _ in range(iterations):
-        f, _x = residual(lr)
-        h = 1e-6 * np.maximum(1.0, np.abs(lr))
-        df = (residual(lr + h)[0] - residual(lr - h)[0]) / (2 * h)
-        ok = df != 0
-        step = np.where(ok, f / np.where(ok, df, 1.0), 0.0)
-        lr = lr - np.clip(step, -1.0, 1.0)
-        if np.all(np.abs(step) <= 4e-16 * np.maximum(1.0, np.abs(lr))):
-            break
-    f, x = residual(lr)
-    scale = np.abs(c["A"]) + np.abs(c["C"]) + 1e-300
-    if not np.all(np.abs(f) <= 1e-9 * scale):
-        raise RuntimeError("exact steady state: Newton did not converge at some parameter points")
-    return lr, x
-
-
 def steady_state(
     eps_n,
     eps_t,
@@ -159,8 +109,6 @@ def steady_state(
     """
     _choice("method", method, _METHODS)
     if method == "sonine":
-        from . import sonine
-
         if coefficients != "derived" or one_minus_eps_t is not None:
             raise ValueError("method='sonine' takes the derived closure and eps_t (not one_minus_eps_t)")
         if level is None:
@@ -172,8 +120,8 @@ def steady_state(
     def solve(cr, le_):
         lr = log_r_inf(cr, le_)
         if method == "exact":
-            return _exact_fixed_point(cr, le_, lr)
-        P, Q = _pq(lr, le_)
+            return exact(cr, le_, lr)
+        P, Q = pq(lr, le_)
         return lr, generated.x_inf_scaled(P, Q, **cr)["x"]
 
     if not np.any(smooth):
@@ -216,7 +164,7 @@ def relaxation(eps_n, eps_t, q, *, coefficients="derived", one_minus_eps_t=None)
     if np.any(smooth):
         raise ValueError("relaxation: eps_t = 1 (smooth spheres) has no steady state; use eps_t < 1")
     lr = log_r_inf(c, le)
-    P, Q = _pq(lr, le)
+    P, Q = pq(lr, le)
     a = generated.riccati_scaled(P, Q, **c)
     if coefficients == "derived":  # on the root a2 = (2C - A - Bh Q)/2 keeps its digits
         t2 = generated.two_c_minus_a(p["eta_n_bar"], p["eta_t"], p["q"])["value"]
@@ -255,7 +203,7 @@ def relaxation_rates(eps_n, eps_t, q, *, coefficients="derived"):
     y = [np.asarray(ss.log_r, float), np.asarray(ss.x, float)]
 
     def rates(lr, x):
-        P, Q = _pq(lr, le)
+        P, Q = pq(lr, le)
         out = generated.scaled_rates(x, P, Q, **c)
         return np.asarray(out["dlnr"], float), np.asarray(out["dx"], float)
 
@@ -320,8 +268,6 @@ def evolve(
     level=1, 2 or 3 integrates a Sonine closure instead (roughgas/sonine.py; needs r0 > 0).
     """
     if level is not None:
-        from . import sonine
-
         return sonine.evolve(
             eps_n, eps_t, q, level=level, r0=r0, cos2_0=cos2_0, tau=tau, rtol=rtol, atol=atol
         )
@@ -343,7 +289,7 @@ def evolve(
 
     def rhs(_t, y):
         x = y[2] if correlations else 0.0
-        P, Q = _pq(y[1], le)
+        P, Q = pq(y[1], le)
         rates = generated.scaled_rates(x, P, Q, **c)
         return [rates["dlnT"], rates["dlnr"], rates["dx"] if correlations else 0.0]
 
