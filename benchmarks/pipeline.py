@@ -58,7 +58,7 @@ def executors():
     """Wall time of each scene, fresh each time: serial, --workers 2, --dask local."""
     out = {}
     # the workers' cost model (1 numba thread) is calibrated once per machine: not part of a run
-    timed([PY, "-c", "from roughgas import cost; cost.load(threads=1)"])
+    timed([PY, "-c", "from roughgas.scenes import cost; cost.load(threads=1)"])
     with tempfile.TemporaryDirectory() as tmp:
         for i, (name, (text, cores)) in enumerate(SCENES.items()):
             scene = Path(tmp) / f"bench{i}.toml"

@@ -1,15 +1,20 @@
-"""Command line: `python -m roughgas dsmc|md|plan|run ...`.
+"""Command line: `python -m roughgas dsmc|md|plan|run|calibrate ...`.
 
-Bad arguments (and a size that does not fit in memory, or an unwritable --out) print a message
-naming the parameter and exit with code 2.  A simulation whose run-time self-check fails prints
-the check's message and exits with code 3: it never prints a normal-looking result.
+Bad arguments (and a size that does not fit in memory, a run predicted to outlast --max-seconds,
+or an unwritable --out) print a message naming the parameter and exit with code 2.  A simulation
+whose run-time self-check fails prints the check's message and exits with code 3: it never prints
+a normal-looking result.
 """
 
 import argparse
 import json
 import sys
+from importlib.metadata import PackageNotFoundError, version
 
-from . import cli_scenes
+from . import dsmc, md
+from .scenes import cli as cli_scenes
+from .scenes import cost
+from .sim import Gas, SelfCheckError, registry
 
 
 def _run_options(p, particles, step_help):
@@ -27,6 +32,12 @@ def _run_options(p, particles, step_help):
     p.add_argument("--omega-zero", action="store_true", help="start with omega = 0 (r0 = 0)")
     p.add_argument("--step", type=float, default=0.5, help=step_help)
     p.add_argument("--json", action="store_true", help="print one JSON object on stdout")
+    p.add_argument(
+        "--max-seconds",
+        type=float,
+        default=None,
+        help="refuse (exit 2) a run predicted to take longer (needs a cached calibration)",
+    )
 
 
 def _dsmc_parser(sub):
@@ -40,11 +51,47 @@ def _dsmc_parser(sub):
     return p
 
 
-def _run_dsmc(args):
-    from .dsmc import simulate
+def _predict(name, args, **own):
+    """Predicted seconds of the command's run on stderr, from a cached calibration (never a new
+    one: that takes about 25 s; `python -m roughgas calibrate` makes it); --max-seconds refuses."""
+    model = cost.load(engines=[name], calibrate=False, notify=False)
+    if model is None:
+        if args.max_seconds is not None:
+            raise ValueError(
+                "--max-seconds needs a cost calibration: run `python -m roughgas calibrate` once"
+            )
+        return
+    step = registry.get(name).step_type(
+        point=_gas(args),
+        seed=args.seed,
+        particles=args.particles,
+        tau=args.tau,
+        discard=args.discard,
+        step=args.step,
+        r0=args.r0,
+        omega_zero=args.omega_zero,
+        observe=("r", "cos2"),
+        series=(),
+        histogram=False,
+        **own,
+    )
+    seconds = model.step_seconds(step, first=True) + model.process_seconds(figures=False)
+    sys.stderr.write(f"predicted: {seconds:.3g} s on this machine\n")
+    for n in model.notes:
+        sys.stderr.write(f"  note: {n}\n")
+    if args.max_seconds is not None and seconds > args.max_seconds:
+        raise ValueError(f"the run is predicted to take {seconds:.3g} s > --max-seconds {args.max_seconds:g}")
 
-    res = simulate(*_gas(args), **_run_args(args), backend=args.backend)
+
+def _run_dsmc(args):
+    _check_gas(args)
+    _predict("dsmc", args)
+    res = dsmc.simulate(*_gas(args), **_run_args(args), backend=args.backend)
     return _report(res, args.json, DSMC_KEYS)
+
+
+def _check_gas(args):
+    Gas.of(*_gas(args))  # the parameter errors first, before any prediction
 
 
 def _gas(args):
@@ -57,8 +104,20 @@ def _run_args(args):
     return {k: getattr(args, k) for k in keys}
 
 
-COMMON_KEYS = ("r", "r_err", "cos2", "cos2_err", "collisions", "tau", "wall_s", "particles", "seed")
-DSMC_KEYS = (*COMMON_KEYS, "collisions_per_particle", "sweeps", "backend")
+COMMON_KEYS = (
+    "r",
+    "r_err",
+    "cos2",
+    "cos2_err",
+    "collisions",
+    "collisions_per_particle",
+    "tau",
+    "wall_s",
+    "particles",
+    "seed",
+    "backend",
+)
+DSMC_KEYS = (*COMMON_KEYS, "sweeps")
 MD_KEYS = (*COMMON_KEYS, "g_contact", "g_contact_err", "events", "events_per_s", "max_overlap", "packing")
 
 
@@ -106,29 +165,59 @@ def _warn_unreliable(res):
 
 
 def _run_md(args):
-    from .md import simulate
-
-    res = simulate(*_gas(args), **_run_args(args), packing=args.packing, observe=("r", "cos2", "g_contact"))
+    _check_gas(args)
+    _predict("md", args, packing=args.packing)
+    res = md.simulate(
+        *_gas(args), **_run_args(args), packing=args.packing, observe=("r", "cos2", "g_contact")
+    )
     return _report(res, args.json, MD_KEYS)
+
+
+def _calibrate_parser(sub):
+    p = sub.add_parser("calibrate", help="measure the simulators' costs on this machine (cached)")
+    p.add_argument("--threads", type=cli_scenes.positive_int, default=None, help="numba threads")
+    p.add_argument("--engines", nargs="*", default=None, help="simulators (default: all)")
+
+
+def _run_calibrate(args):
+    names = args.engines or [e.name for e in registry.engines()]
+    for n in names:
+        registry.get(n)  # KeyError names the simulators
+    model = cost.load(engines=names, threads=args.threads)
+    print(
+        f"process: start-up {model.startup:.2f} s, figures {model.output:.2f} s"
+        f" (cached in {cost.cache_dir()})"
+    )
+    for n, ec in model.engines.items():
+        print(f"{n}: kernel load {ec.kernel:.2f} s, constants {ec.params}")
+    return 0
+
+
+def _version():
+    try:
+        return version("roughgas")
+    except PackageNotFoundError:
+        return "unknown (not installed)"
+
+
+COMMANDS = {"dsmc": _run_dsmc, "md": _run_md, "calibrate": _run_calibrate}
 
 
 def main(argv=None):
     parser = argparse.ArgumentParser(prog="python -m roughgas", description=__doc__)
+    parser.add_argument("--version", action="version", version=f"roughgas {_version()}")
     sub = parser.add_subparsers(dest="command", required=True)
     _dsmc_parser(sub)
     _md_parser(sub)
     cli_scenes.add_parsers(sub)
+    _calibrate_parser(sub)
     args = parser.parse_args(argv)
-    from .dsmc import SelfCheckError
-
     try:
-        if args.command == "dsmc":
-            return _run_dsmc(args)
-        if args.command == "md":
-            return _run_md(args)
-        return cli_scenes.run(args)
+        return COMMANDS.get(args.command, cli_scenes.run)(args)
     except SelfCheckError as exc:
         parser.exit(3, f"{parser.prog} {args.command}: self-check failed: {exc}\n")
+    except KeyError as exc:
+        parser.exit(2, f"{parser.prog} {args.command}: error: {exc.args[0]}\n")
     except (ValueError, RuntimeError) as exc:
         code = 2 if isinstance(exc, ValueError) else 1
         parser.exit(code, f"{parser.prog} {args.command}: error: {exc}\n")

@@ -29,3 +29,20 @@ def fresh_check(_private_caches):
     return subprocess.run(
         [sys.executable, "-m", "derivation", "check"], cwd=ROOT, env=env, capture_output=True, text=True
     )
+
+
+@pytest.fixture(scope="session")
+def fixed_cost():
+    """A cost model with fixed constants: plans that do not depend on this machine's speed."""
+    from roughgas.scenes import cost
+
+    dsmc = {"run": 0.003, "particle": 2e-7, "sweep": 1e-4, "particle_sweep": 2e-8, "collision": 0.0}
+    return cost.CostModel(
+        startup=0.5,
+        output=0.5,
+        baseline=0.0,
+        engines={
+            "dsmc": cost.EngineCost("dsmc", dsmc, kernel=0.3, baseline=0.0),
+            "md": cost.EngineCost("md", {"scale": 1.0}, kernel=0.5, baseline=0.0),
+        },
+    )

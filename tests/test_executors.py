@@ -13,7 +13,8 @@ from pathlib import Path
 
 import pytest
 
-from roughgas import cost, execute, executors, plan, runner, scene, steps
+from roughgas.scenes import cost, executors, plan, runner, scene
+from roughgas.sim import registry
 
 ROOT = Path(__file__).resolve().parent.parent
 SCENE = {
@@ -70,24 +71,54 @@ def test_finished_steps_are_reused_and_changed_steps_rerun(serial, tmp_path):
     assert not any(t["reused"] for t in fresh["timings"])
 
 
-def test_a_killed_run_resumes_with_identical_results(serial, tmp_path):
+KILL_SCENE = {**SCENE, "dsmc": {**SCENE["dsmc"], "tau": 1500}}  # four steps of about 0.5 s
+EXECUTOR_CODE = {
+    "serial": "ex, threads = None, None",
+    "pool": "ex, threads = executors.process_pool(2, 1), 1",
+    "dask": "ex, _, _, threads = executors.make(workers=2, dask='local')",
+}
+
+
+@pytest.fixture(scope="module")
+def kill_serial(tmp_path_factory):
+    out = tmp_path_factory.mktemp("kill-serial")
+    runner.run(scene.parse(KILL_SCENE), out, progress=False)
+    return out
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("mode", sorted(EXECUTOR_CODE))
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGKILL], ids=["ctrl-c", "sigkill"])
+def test_an_interrupted_run_keeps_its_finished_steps(kill_serial, tmp_path, mode, sig):
+    """Every executor, serial included, stores each step the moment it finishes: a run stopped by
+    Ctrl-C or SIGKILL after its first step keeps it, and the resumed run equals a serial one."""
+    if mode == "dask":
+        pytest.importorskip("dask.distributed")
     code = (
-        "import json, sys; from roughgas import executors, runner, scene\n"
-        f"sc = scene.parse(json.loads({json.dumps(json.dumps(SCENE))}))\n"
-        "runner.run(sc, sys.argv[1], progress=False, executor=executors.process_pool(2, 1), threads=1)\n"
+        "import json, sys\nfrom roughgas.scenes import executors, runner, scene\n"
+        f"sc = scene.parse(json.loads({json.dumps(json.dumps(KILL_SCENE))}))\n"
+        f"{EXECUTOR_CODE[mode]}\n"
+        "runner.run(sc, sys.argv[1], progress=False, executor=ex, threads=threads)\n"
     )
-    proc = subprocess.Popen([sys.executable, "-c", code, str(tmp_path)], cwd=ROOT, start_new_session=True)
+    proc = subprocess.Popen([sys.executable, "-c", code, str(tmp_path)], cwd=ROOT, start_new_session=True,
+                            stderr=subprocess.DEVNULL)  # fmt: skip
     steps = tmp_path / "steps"
-    deadline = time.time() + 120
+    deadline = time.time() + 180
     while time.time() < deadline and proc.poll() is None and len(list(steps.glob("*.json"))) < 1:
-        time.sleep(0.05)
-    os.killpg(proc.pid, signal.SIGKILL)
-    proc.wait()
+        time.sleep(0.02)
+    os.killpg(proc.pid, sig)
+    proc.wait(timeout=60)
+    if sig == signal.SIGINT:  # let a Dask cluster's processes go
+        try:
+            os.killpg(proc.pid, signal.SIGKILL)
+        except ProcessLookupError:
+            pass
     finished = {p.name for p in steps.glob("*.json")}
-    assert len(finished) >= 1 and not (tmp_path / "results.json").exists()
-    res = runner.run(scene.parse(SCENE), tmp_path, progress=False)
+    assert len(finished) >= 1, "no step was stored before the interruption"
+    assert not (tmp_path / "results.json").exists(), "the run finished before it was interrupted"
+    res = runner.run(scene.parse(KILL_SCENE), tmp_path, progress=False)
     reused = sum(t["reused"] for t in res["timings"])
-    assert reused >= len(finished) and _tables(tmp_path) == _tables(serial)
+    assert reused >= len(finished) and _tables(tmp_path) == _tables(kill_serial)
 
 
 def test_dask_retries_the_step_of_a_killed_worker(tmp_path):
@@ -128,24 +159,24 @@ def test_dask_retries_the_step_of_a_killed_worker(tmp_path):
 
 def test_a_failed_step_is_reported_and_the_others_kept(tmp_path, monkeypatch):
     sc = scene.parse(SCENE)
-    first = next(s for s in plan.make(sc).steps if s.kind == "dsmc")
-    real = execute.EXECUTORS[steps.DSMCStep]
+    first = next(s for s in runner.make_plan(sc).steps if s.kind == "dsmc")
+    eng = registry.get("dsmc")
+    real = eng.execute
 
     def flaky(step):
         if step.key == first.key:
             raise RuntimeError("worker lost")
         return real(step)
 
-    monkeypatch.setitem(execute.EXECUTORS, steps.DSMCStep, flaky)
+    monkeypatch.setattr(eng, "execute", flaky)
     with pytest.raises(runner.RunError, match="(?s)1 of 4 simulation steps failed.*worker lost"):
         runner.run(sc, tmp_path, progress=False)
     assert len(list((tmp_path / "steps").glob("*.json"))) == 3
 
 
 def test_plan_predicts_wall_time_for_workers():
-    slow = cost.CostModel(
-        "numba", startup=1.0, run=5.0, particle=0.0, sweep=0.0, particle_sweep=0.0, collision=0.0
-    )
+    five = {"run": 5.0, "particle": 0.0, "sweep": 0.0, "particle_sweep": 0.0, "collision": 0.0}
+    slow = cost.CostModel(1.0, 0.0, 0.0, {"dsmc": cost.EngineCost("dsmc", five, kernel=0.0, baseline=0.0)})
     pl = plan.make(scene.parse(SCENE), cost=slow)  # four 5 s steps: two workers pay off
     one, two = plan.schedule(pl, 1), plan.schedule(pl, 2)
     assert one["wall"] == pytest.approx(21.0, abs=0.1) and two["wall"] == pytest.approx(12.0, abs=0.1)

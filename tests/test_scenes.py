@@ -8,18 +8,19 @@ from pathlib import Path
 
 import pytest
 
-from roughgas import budget, cost, execute, plan, runner, scene
+from roughgas.scenes import budget, cost, plan, runner, scene
+from roughgas.sim import registry
 
 ROOT = Path(__file__).resolve().parent.parent
 FIGS = sorted((ROOT / "scenes").glob("fig*.toml"))
 
 
-FIXED = cost.CostModel(
-    "numba", startup=0.5, run=0.003, particle=2e-7, sweep=1e-4, particle_sweep=2e-8, collision=0.0
-)
+@pytest.fixture
+def FIXED(fixed_cost):  # noqa: N802 - reads as the constant it is
+    return fixed_cost
 
 
-def test_every_figure_has_a_scene():
+def test_every_figure_has_a_scene(FIXED):
     paper = [f"fig{i:02d}" for i in range(1, 11)]  # fig11 on: beyond the paper
     assert [p.name[:5] for p in FIGS][:10] == paper
     for p in FIGS:
@@ -33,7 +34,7 @@ def test_theory_only_figures_plan_no_dsmc(num):
     assert "dsmc" not in kinds and kinds <= {"theory", "ode"}
 
 
-def test_plan_is_minimal():
+def test_plan_is_minimal(FIXED):
     base = {"gas": {"eps_n": 0.9, "eps_t": [0.0, 0.5], "q": 0.4}, "observe": {"steady": ["cos2"]}}
     steps = plan.make(scene.parse(base)).steps
     assert [s.kind for s in steps] == ["theory"] and len(steps[0].points) == 2  # one vectorised call
@@ -46,7 +47,7 @@ def test_plan_is_minimal():
     assert only.kind == "dsmc" and only.histogram and only.observe == ()
 
 
-def test_seeds_are_independent_steps_with_stable_keys():
+def test_seeds_are_independent_steps_with_stable_keys(FIXED):
     data = {
         "gas": {"eps_n": 0.9, "eps_t": [0.0, 0.5], "q": 0.4},
         "observe": {"steady": ["r"]},
@@ -56,10 +57,10 @@ def test_seeds_are_independent_steps_with_stable_keys():
     assert len(steps) == 6 and len({s.key for s in steps}) == 6
     again = [s for s in plan.make(scene.parse(data), cost=FIXED).steps if s.kind == "dsmc"]
     assert [s.key for s in steps] == [s.key for s in again]
-    assert len({execute.step_seed(s) for s in steps}) == 6
+    assert len({s.random_seed for s in steps}) == 6
 
 
-def test_quick_is_a_transform_of_the_plan():
+def test_quick_is_a_transform_of_the_plan(FIXED):
     data = {
         "gas": {"eps_n": 0.9, "eps_t": 0.0, "q": 0.4},
         "observe": {"steady": ["cos2"]},
@@ -70,7 +71,8 @@ def test_quick_is_a_transform_of_the_plan():
     full = plan.make(sc, cost=FIXED)
     fast = plan.quick(full, cost=FIXED)
     (big,), (small,) = ([s for s in p.steps if s.kind == "dsmc"] for p in (full, fast))
-    assert big.particles > plan.QUICK_PARTICLES and small.particles == plan.QUICK_PARTICLES
+    cap = registry.get("dsmc").quick_particles
+    assert big.particles > cap and small.particles == cap
     assert small.budget[0].stderr > big.budget[0].stderr and small.predicted_seconds < big.predicted_seconds
     assert any(w.startswith("quick:") for w in fast.warnings) and not full.warnings
     assert plan.make(sc, cost=FIXED) == full  # planning changed nothing it was given
@@ -139,6 +141,7 @@ kind = "lines"
     path.write_text(text)
     res = runner.run(scene.load(path), tmp_path / "out", progress=False)
     assert set(res["tables"]) == {"steady", "dsmc_steady"}
+    assert "wall_s" not in (tmp_path / "out" / "results.json").read_text()  # no machine-dependent bytes
     saved = json.loads((tmp_path / "out" / "results.json").read_text())
     assert saved["plan"]["steps"][0]["kind"] == "theory"
     row = dict(zip(saved["tables"]["dsmc_steady"]["columns"], saved["tables"]["dsmc_steady"]["rows"][0]))
@@ -184,18 +187,16 @@ ACC = {
 }
 
 
-def test_accuracy_target_chooses_n_window_and_discard():
+def test_accuracy_target_chooses_n_window_and_discard(FIXED):
     sc = scene.parse({**ACC, "accuracy": {"cos2_stderr": 1e-4}})
     pl = plan.make(sc, cost=FIXED)
     (st,) = [s for s in pl.steps if s.kind == "dsmc"]
     (b,) = st.budget
     assert b.stderr <= 1e-4 * 1.0001 and b.bias <= budget.BIAS_SHARE * 1e-4 and b.reliable
-    assert st.particles == pl.chosen["particles"] and st.tau == pytest.approx(
-        st.discard + pl.chosen["tau_avg"]
-    )
+    assert dict(st.target) == {"cos2": 1e-4} and st.public()["window"] == pytest.approx(st.tau - st.discard)
 
 
-def test_slow_transient_gets_a_long_enough_discard():
+def test_slow_transient_gets_a_long_enough_discard(FIXED):
     """The issue's case: (0.7, 0.5, 2/5) from r0 = "steady" relaxes slowly.  Averaging over
     [0, 20] left r 17 sigma off; the planner's discard keeps the bias below a quarter of the target,
     and an explicit short discard is warned about."""
@@ -216,7 +217,7 @@ def test_slow_transient_gets_a_long_enough_discard():
     assert any("transient bias" in w and " in r" in w for w in pl.warnings), pl.warnings
 
 
-def test_unreachable_target_is_refused_before_running(tmp_path):
+def test_unreachable_target_is_refused_before_running(tmp_path, FIXED):
     with pytest.raises(plan.PlanError, match="max_seconds"):
         plan.make(scene.parse({**ACC, "accuracy": {"cos2_stderr": 1e-7, "max_seconds": 10}}), cost=FIXED)
     path = tmp_path / "hard.toml"
@@ -252,7 +253,7 @@ def test_plot_kind_must_fit_the_scene(plot, observe, key):
         scene.parse({"gas": ACC["gas"], "observe": observe, "plot": plot})
 
 
-def test_md_runs_only_when_asked_for(tmp_path):
+def test_md_runs_only_when_asked_for(tmp_path, FIXED):
     base = {"gas": {"eps_n": 0.9, "eps_t": 0.0, "q": 0.4}, "observe": {"steady": ["cos2", "r"]}}
     assert "md" not in {s.kind for s in plan.make(scene.parse(base), cost=FIXED).steps}
     spatial = {**base, "observe": {**base["observe"], "spatial": ["g_contact", "chaos"]}}
@@ -268,24 +269,27 @@ def test_md_runs_only_when_asked_for(tmp_path):
         scene.parse({**small, "md": {"packing": 0.7}})
 
 
-@pytest.mark.skipif(cost.cpu_seconds() is None, reason="needs /proc/stat")
 def test_busy_machine_detector_counts_others_not_ourselves():
-    """The calibration is not cached when other processes load the cores; its own work never counts."""
-    import os
+    """Readings (machine busy CPU s, our CPU s): our own work never counts, others' does."""
+    cores = __import__("os").cpu_count() or 1
+    ours_only = cost.others_busy((100.0, 10.0), 1.0, share=0.2, after=(101.0, 11.0))
+    others = cost.others_busy((100.0, 10.0), 1.0, share=0.2, after=(100.0 + 0.5 * cores, 10.0))
+    assert not ours_only and others
+
+
+@pytest.mark.skipif(cost.cpu_seconds() is None, reason="needs /proc/stat")
+def test_busy_machine_detector_sees_a_spinning_process():
+    """A spinning child is seen as busy (a machine loaded by others only makes it busier)."""
     import subprocess
     import sys
     import time
 
-    core = 1.0 / (os.cpu_count() or 1)  # one busy core, as a share of the machine
-    before, t0 = cost.cpu_seconds(), time.perf_counter()
-    while time.perf_counter() - t0 < 0.6:  # one core of ours, fully busy: "busy" if it counted
-        pass
-    assert not cost.others_busy(before, time.perf_counter() - t0, share=0.9 * core)
     spinner = subprocess.Popen([sys.executable, "-c", "while True: pass"])
     try:
         time.sleep(0.3)
         before, t0 = cost.cpu_seconds(), time.perf_counter()
         time.sleep(0.8)
+        core = 1.0 / (__import__("os").cpu_count() or 1)
         assert cost.others_busy(before, time.perf_counter() - t0, share=0.5 * core)
     finally:
         spinner.kill()

@@ -18,7 +18,8 @@ from pathlib import Path
 import mpmath as mp
 import numpy as np
 
-from roughgas import budget, cost, plan, scene, theory
+from roughgas import theory
+from roughgas.scenes import budget, cost, plan, scene
 from roughgas.atomic import replacing
 
 from . import reference as ref

@@ -10,7 +10,8 @@ import math
 
 import numpy as np
 
-from roughgas import budget, dsmc, sim, theory
+from roughgas import dsmc, sim, theory
+from roughgas.scenes import budget
 
 POINTS = [(0.7, 0.5, 0.4), (0.9, 0.0, 0.4), (0.9, -0.5, 0.4), (0.5, -0.5, 0.2), (0.95, 0.7, 2 / 3)]
 SIZES = [2_000, 100_000, 300_000, 1_000_000, 250_001]  # 250001: odd, and 250001 mod 2048 < 1024

@@ -23,6 +23,7 @@ CLOCK_TOLERANCE = 0.02  # relative drift of collisions per particle against tau
 CLOCK_Z = 6.0  # plus this many Poisson standard errors of the collision count
 CLOCK_MIN_COLLISIONS = 2000
 
+
 def bulk_chi2(cell_mom, bounds, T):
     """(chi2, dof) of the cells' centre-of-mass velocities; T is per velocity component."""
     ncell = len(bounds) - 1
@@ -33,6 +34,7 @@ def bulk_chi2(cell_mom, bounds, T):
     ok = m > 0
     return float(np.sum(s2[ok] / m[ok]) / T), 3 * (int(ok.sum()) - 1)
 
+
 def bulk_ratio_expected(cooling, blocks):
     """x*: the stationary chi2/dof for a relative cooling `cooling` per sweep."""
     c = min(max(cooling, -1.0), 0.99)
@@ -41,10 +43,12 @@ def bulk_ratio_expected(cooling, blocks):
     den = blocks * (1.0 - c) - 1.0
     return math.inf if den <= 0 else (blocks - 1) / den
 
+
 def bulk_limit(dof, cooling, blocks):
     """The largest chi2 accepted: twice its stationary mean plus ten standard deviations."""
     x = bulk_ratio_expected(cooling, blocks)
     return 2.0 * x * dof + 10.0 * x * math.sqrt(2.0 * dof) + 30.0
+
 
 def check_bulk(chi2, dof, cooling, blocks, tau):
     if dof and chi2 > bulk_limit(dof, cooling, blocks):
@@ -56,12 +60,14 @@ def check_bulk(chi2, dof, cooling, blocks, tau):
             " does not dissipate; the result would be wrong."
         )
 
+
 def clock_drift(collisions, particles, tau):
     """(relative drift of collisions per particle against tau, allowed drift)."""
     if collisions < CLOCK_MIN_COLLISIONS or tau <= 0:
         return 0.0, math.inf
     cpp = 2.0 * collisions / particles
     return abs(cpp / tau - 1.0), CLOCK_TOLERANCE + CLOCK_Z / math.sqrt(collisions)
+
 
 def check_clock(collisions, particles, tau):
     drift, allowed = clock_drift(collisions, particles, tau)

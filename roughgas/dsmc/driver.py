@@ -23,7 +23,6 @@ from .backends import candidate_rate, make_engine
 from .memory import check_memory
 
 
-
 @dataclass(kw_only=True)
 class DSMCResult(SimResult):
     """The shared keys (sim.SimResult; samples = sweeps in the window, step = tau per sweep) plus

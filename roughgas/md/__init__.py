@@ -3,10 +3,11 @@
 from roughgas.md import simulate
 res = simulate(0.8, 0.8, 0.4, particles=8000, packing=0.0146, tau=100, omega_zero=True, series=True)
 
-Modules: state (arrays and their layout), scheduler (event calendar), cells (cell lists),
-dynamics (free streaming, contact times, the collision rule at contact, rescaling), events (event
-types and the loop), initial (box, start lattice, melt, memory), observables, checks, result,
-driver.  Without numba the package still imports, and simulate() raises a ValueError saying so.
+Modules: arrays (aligned allocation), state (arrays and their layout), scheduler (event
+calendar), cells (cell lists), dynamics (free streaming, contact times, the collision rule at
+contact, rescaling), events (event types and the loop), initial (box, start lattice, melt,
+memory), observables (what is measured), sampling and plugins (each observable a plugin, in the
+manner of DynamO's output plugins), checks, result, driver.  Without numba the package still imports, and simulate() raises a ValueError saying so.
 """
 
 from .checks import MDSelfCheckError

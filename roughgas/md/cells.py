@@ -15,7 +15,7 @@ import math
 import numpy as np
 from numba import njit
 
-from .state import K_CX, P_BOX, P_ELL, VX, X
+from .state import K_CX, K_PARTNER, P_BOX, P_ELL, VX, X
 
 # cost model per collision, in units of one pair test: least squares over 15 runs at N = 1e5,
 # packing 0.005 - 0.3 and 2-5 cell sizes each; 1 unit was 28 ns on the 2-core development machine
@@ -154,3 +154,20 @@ def permute_rows(a, order, buf):
     for r in range(order.shape[0]):
         for c in range(a.shape[1]):
             a[r, c] = buf[r, c]
+
+
+def reorder(s):
+    """Renumber the particles of State s in cell order, so that neighbours sit close in memory.
+
+    Every per-particle row is permuted and partners are renamed; the cell lists and the calendar
+    must be rebuilt afterwards (relink, scheduler.build).  Events, their times and the collision
+    counters are unchanged, so the dynamics is too.
+    """
+    n = s.p.shape[0]
+    order = cell_order(s.head, s.nxt, n)
+    inv = np.empty_like(order)
+    inv[order] = np.arange(n)
+    for a in (s.p, s.w, s.ev, s.ints, s.tk[:n].reshape(n, 1)):
+        permute_rows(a, order, np.empty(a.shape, a.dtype))
+    part = s.ints[:, K_PARTNER]
+    part[:] = np.where(part >= 0, inv[np.maximum(part, 0)], -1)

@@ -1,11 +1,11 @@
-"""Event-driven MD of rough inelastic hard spheres in a periodic cube: simulate() and MDResult.
+"""Event-driven MD of rough inelastic hard spheres in a periodic cube: simulate().
 
 Time is the paper's tau counted, not integrated: tau = 2 (collisions) / N, so transients
 compare with theory.evolve and the DSMC directly.  The physical time t (unit a (m/T0)^(1/2))
 and the Enskog clock tau_E = int omega_E dt are reported beside it.  Every `step` in tau the
-loop returns to Python, which samples the observables asked for, checks the invariants
-(checks.py) and, for a dissipative gas, rescales all velocities to T = 1 (keeping ln T; no event
-is recomputed, see dynamics.rebase).
+loop returns to Python, closes the interval into a snapshot, checks the invariants (checks.py),
+hands the snapshot to the run's observables (plugins.py, sampling.py) and, for a dissipative gas,
+rescales all velocities to T = 1 (keeping ln T; no event is recomputed, see dynamics.rebase).
 """
 
 import math
@@ -14,12 +14,14 @@ import time
 import numpy as np
 
 from .. import parameters
-from ..sim import OBSERVABLES as SHARED_OBSERVABLES
-from ..sim import Gas, histograms, initial_state
 from ..progress import bar as progress_bar
-from . import checks, initial, observables
+from ..sim import OBSERVABLES as SHARED_OBSERVABLES
+from ..sim import Gas, initial_state
+from . import checks, events, initial, observables, plugins
 from .cells import events_per_collision
-from .result import Window
+from .dynamics import rebase
+from .result import MDResult
+from .sampling import Observers
 from .state import (
     A_CONTACT,
     A_GN,
@@ -31,6 +33,7 @@ from .state import (
     A_TCHANGE,
     A_V12,
     A_VIRIAL,
+    I_KEEP,
     I_NC,
     P_BOX,
     P_ELL,
@@ -42,45 +45,35 @@ from .state import (
     T_INT_COLL,
     T_INVALID,
     T_TC,
-    positions,
     velocities,
 )
 
-SPATIAL = ("pressure", "g_contact", "density", "vortex", "chaos")
-OBSERVABLES = SHARED_OBSERVABLES + SPATIAL
-CUMULANTS = ("a20", "a02", "a11", "cw2")
+OBSERVABLES = tuple(plugins.REGISTRY)
+SPATIAL = tuple(k for k in OBSERVABLES if k not in SHARED_OBSERVABLES)  # what only the MD shows
 CAP_PER_COLLISION = 200.0  # event cap of an interval, times its expected events per collision
-CHAOS_PAIRS = 100_000  # random pairs of the molecular-chaos reference
+SUMS = {"virial": A_VIRIAL, "gn": A_GN, "v12": A_V12}  # kernel sums of an interval (state.KEEP_*)
 
 
 def _check_inputs(particles, tau, discard, step, r0, observe, melt):
-    parameters.check_run(particles, tau, discard, step, r0, observe, OBSERVABLES, step_max=10.0)
+    parameters.check_run(particles, tau, discard, step, r0, observe, tuple(plugins.REGISTRY), step_max=10.0)
     if melt is not None and not (math.isfinite(melt) and melt >= 0):
         raise ValueError(f"melt must be finite and >= 0 (collisions per particle); got {melt!r}")
-
-
-def _need_numba():
-    try:
-        import numba  # noqa: F401
-    except ImportError:
-        raise ValueError("the MD needs numba: pip install 'roughgas[fast]'") from None
 
 
 class _Run:
     """The running simulation: the State plus the clocks and per-interval bookkeeping."""
 
-    def __init__(self, s, packing, q, conservative, rng, chaos):
+    def __init__(self, s, packing, q, conservative, rng):
         self.s, self.packing, self.q, self.conservative, self.rng = s, packing, q, conservative, rng
-        self.chaos = chaos
         self.n = s.p.shape[0]
-        self.density = self.n / s.prm[P_BOX] ** 3
+        self.box = float(s.prm[P_BOX])
+        self.density = self.n / self.box**3
         self.g_cs = observables.g_carnahan_starling(packing)
         self.log_T = 0.0
         self.time = 0.0  # physical time, unit a (m/T0)^(1/2)
         self.tau_E = 0.0  # Enskog clock with the Carnahan-Starling g2
+        self.intervals = 0
         self.energy0 = self.energy()
-        if chaos:
-            self.chaos_ref = observables.chaos_reference(rng, velocities(s), min(CHAOS_PAIRS, self.n))
         x = events_per_collision(s.prm[P_ELL], self.density, self.g_cs)
         self.cap_per_collision = CAP_PER_COLLISION * (3.0 + x)
 
@@ -88,9 +81,10 @@ class _Run:
         v, w = velocities(self.s), self.s.w
         return float(np.sum(v * v) + self.q * np.sum(w * w))
 
-    def advance(self, collisions):
-        from . import events
+    def moments(self):
+        return observables.moments(velocities(self.s), self.s.w, self.q)
 
+    def advance(self, collisions):
         status = events.run(self.s, collisions, int(self.cap_per_collision * collisions) + 10**5)
         checks.check_status(status, self.tau())
 
@@ -98,50 +92,21 @@ class _Run:
         return 2.0 * self.s.tally[T_COLL] / self.n
 
     def close_interval(self):
-        """Per-interval estimates (collision rate, pressure, chaos); advances the clocks."""
-        acc, s = self.s.acc, self.s
+        """The interval's kernel sums (then reset), with the clocks advanced to now."""
+        acc, tally = self.s.acc, self.s.tally
         now = acc[A_NOW]
         acc[A_INT_SQT] += acc[A_SQT] * (now - acc[A_TCHANGE])
         acc[A_INT_T] += acc[A_SQT] ** 2 * (now - acc[A_TCHANGE])
         acc[A_TCHANGE] = now
-        coll = int(s.tally[T_INT_COLL])
-        out = {}
-        if coll and acc[A_INT_SQT] > 0:
-            out["g_collisions"] = (
-                2.0 * coll / self.n / (observables.enskog_frequency(self.density, 1.0) * acc[A_INT_SQT])
-            )
-            out["pressure"] = 1.0 + acc[A_VIRIAL] / (3.0 * self.n * acc[A_INT_T])
-            if self.chaos:
-                ref = observables.chaos_reference(self.rng, velocities(s), min(CHAOS_PAIRS, self.n))
-                gn_mc, v12_mc = (0.5 * (a + b) for a, b in zip(self.chaos_ref, ref))
-                self.chaos_ref = ref
-                out["chaos_gn"] = acc[A_GN] / coll / gn_mc
-                out["chaos_v12"] = acc[A_V12] / coll - v12_mc
+        sums = {"collisions": int(tally[T_INT_COLL]), "int_sqt": acc[A_INT_SQT], "int_t": acc[A_INT_T]}
+        sums.update({k: acc[a] for k, a in SUMS.items()})
         self.time += now * math.exp(-0.5 * self.log_T)
         self.tau_E += observables.enskog_frequency(self.density, self.g_cs) * acc[A_INT_SQT]
-        for k in (A_INT_SQT, A_INT_T, A_VIRIAL, A_GN, A_V12):
+        for k in (A_INT_SQT, A_INT_T, *SUMS.values()):
             acc[k] = 0.0
-        s.tally[T_INT_COLL] = 0
-        return out
-
-    def spatial(self, want_pairs, want_modes, want_bulk):
-        """g(r) near contact (and the full overlap scan), smallest-k modes, coarse-box bulk flow."""
-        s, out = self.s, {}
-        box, nc = s.prm[P_BOX], int(s.iprm[I_NC])
-        if want_pairs:
-            r = positions(s, wrapped=False)
-            g_all, g_in, centres, dmin = observables.pair_histogram(r, velocities(s), s, nc, box, SIGMA)
-            out["overlap"] = SIGMA - dmin
-            checks.check_overlap(out["overlap"], self.tau())
-            out["g_contact"] = observables.contact_value(g_in, centres, SIGMA)
-            out["g_contact_all"] = observables.contact_value(g_all, centres, SIGMA)
-        if want_modes or want_bulk:
-            r, v = positions(s), velocities(s)
-            if want_modes:
-                out.update(observables.modes(r, v, box, self.packing))
-            if want_bulk:
-                out["bulk"] = observables.bulk(r, v, box, observables.coarse_boxes(self.n))
-        return out
+        tally[T_INT_COLL] = 0
+        self.intervals += 1
+        return {k: float(v) for k, v in sums.items()}
 
     def check(self, T):
         s, tau = self.s, self.tau()
@@ -152,11 +117,15 @@ class _Run:
             checks.check_energy(self.energy(), self.energy0, tau)
         checks.check_momentum(velocities(s).sum(axis=0), self.n, T, tau)
 
+    def final_overlap(self):
+        """The closing full pair scan: sigma - the smallest pair distance, checked."""
+        overlap = SIGMA - plugins.pair_scan(self)[3]
+        checks.check_overlap(overlap, self.tau())
+        return overlap
+
     def rescale(self, T):
         """A dissipative gas: zero momentum and T -> 1 (ln T kept), as in the DSMC.  A conservative
         one: only the time origin moves, so its energy and momentum stay checkable to round-off."""
-        from .dynamics import rebase
-
         s = self.s
         shift = np.zeros(3)
         scale = 1.0
@@ -179,11 +148,11 @@ def warm():
         simulate(0.9, 0.5, 0.4, particles=64, packing=0.05, tau=1.0, observe=OBSERVABLES, melt=1.0)
 
 
-def _prepare(gas, particles, packing, seed, r0, omega_zero, melt, cell, chaos):
+def _prepare(gas, particles, packing, seed, r0, omega_zero, melt, cell):
     """Build, melt and start the gas; returns (_Run, melt collisions per particle, melt seconds)."""
     warm()
     rng = np.random.default_rng(seed)
-    q, conservative = gas.q, gas.conservative
+    q = gas.q
     s = initial.build(rng, particles, packing, gas, not gas.smooth, cell)
     melt = initial.default_melt(packing) if melt is None else melt
     t0 = time.perf_counter()
@@ -192,8 +161,29 @@ def _prepare(gas, particles, packing, seed, r0, omega_zero, melt, cell, chaos):
     checks.check_status(status, 0.0)
     v, w = initial_state(rng, particles, q, r0, omega_zero or r0 == 0.0)
     initial.set_velocities(s, v, w)
-    run = _Run(s, packing, q, conservative, rng, chaos)
+    run = _Run(s, packing, q, gas.conservative, rng)
     return run, 2.0 * melted / particles, time.perf_counter() - t0
+
+
+def _loop(run, obs, tau, discard, step, progress):
+    """Sample every `step` in tau up to tau; returns the wall time of the loop."""
+    t0 = time.perf_counter()
+    bar = progress_bar(total=tau, enabled=progress, unit="tau", desc="md")
+    obs.start(obs.snapshot(run, run.moments()))
+    target, t_prev = 0.0, 0.0
+    while run.tau() < tau:
+        target += step * run.n / 2.0
+        run.advance(max(int(round(target)), int(run.s.tally[T_COLL]) + 1))
+        t = run.tau()
+        sums = run.close_interval()
+        snap = obs.snapshot(run, run.moments(), sums, steady=t >= discard)
+        run.check(snap.moments["T"])
+        obs.sample(snap)
+        run.rescale(snap.moments["T"])
+        bar.update(t - t_prev)
+        t_prev = t
+    bar.close()
+    return time.perf_counter() - t0
 
 
 def simulate(
@@ -223,58 +213,60 @@ def simulate(
     (collisional virial, p/(nT)), 'g_contact' (g(r) at contact, with a full overlap scan),
     'density' and 'vortex' (smallest-k modes, coarse-box bulk flow), 'chaos' (colliding pairs
     against molecular chaos).  series: record every `step` in tau; histogram: f(|cos theta|) at
-    the end.  melt: collisions per particle of the elastic melt of the start lattice (None: enough
-    to carry a particle a wavelength box/2pi); cell: smallest cell side in units of a (None: the
+    the end.  melt: collisions per particle of the elastic melt of the start structure (None:
+    initial.default_melt, 1 + 50 packing); cell: smallest cell side in units of a (None: the
     cost model of cells.py).  Raises ValueError for bad input and MDSelfCheckError when an
     invariant fails.
     """
     gas = Gas.of(eps_n, eps_t, q)  # ValueError naming the parameter
-    q = gas.q
     _check_inputs(particles, tau, discard, step, r0, observe, melt)
     initial.check_packing(packing, particles)
-    _need_numba()
-    args = (particles, packing, seed, r0, omega_zero, melt, cell, "chaos" in observe)
-    run, melted, melt_s = _prepare(gas, *args)
-    win = Window(discard, observe, series)
-    pairs = "g_contact" in observe
-    modes = bool({"density", "vortex"} & set(observe))
-    t0 = time.perf_counter()
-    bar = progress_bar(total=tau, enabled=progress, unit="tau", desc="md")
-    m = observables.moments(velocities(run.s), run.s.w, q)
-    win.record(run, m, {}, {}, initial=True)
-    target, t_prev = 0.0, 0.0
-    while run.tau() < tau:
-        target += step * particles / 2.0
-        run.advance(max(int(round(target)), int(run.s.tally[T_COLL]) + 1))
-        t = run.tau()
-        per = run.close_interval()
-        m = observables.moments(velocities(run.s), run.s.w, q)
-        run.check(m["T"])
-        sample = t >= discard
-        spat = run.spatial(pairs and (sample or series), modes and (sample or series), series or modes)
-        win.record(run, m, per, spat)
-        run.rescale(m["T"])
-        bar.update(t - t_prev)
-        t_prev = t
-    bar.close()
-    wall = time.perf_counter() - t0
-    final = run.spatial(True, False, False)  # the closing overlap scan
-    return win.result(
-        run,
+    run, melted, melt_s = _prepare(gas, particles, packing, seed, r0, omega_zero, melt, cell)
+    obs = Observers(plugins.build(observe, series=series, histogram=histogram), series)
+    run.s.iprm[I_KEEP] = obs.keeps  # the kernel keeps only the sums some plugin reads
+    wall = _loop(run, obs, tau, discard, step, progress)
+    own = _fields(run, gas, seed=seed, discard=discard, step=step, wall=wall, melt=melted, melt_s=melt_s)
+    return MDResult(**own, **obs.closings(run))
+
+
+def _fields(run, gas, *, seed, discard, step, wall, melt, melt_s):
+    """The result fields of the run itself (the observables' come from their plugins)."""
+    s, n = run.s, run.n
+    coll, events_ = int(s.tally[T_COLL]), int(s.tally[T_EVENTS])
+    return dict(
         eps_n=gas.eps_n,
         eps_t=gas.eps_t,
+        q=run.q,
+        particles=n,
         seed=seed,
+        tau=run.tau(),
+        discard=discard,
         step=step,
-        wall=wall,
-        melt=melted,
+        collisions=coll,
+        collisions_per_particle=2.0 * coll / n,
+        log_T=run.log_T,
+        wall_s=wall,
+        backend="numba",
+        intervals=run.intervals,
+        cell_list=int(s.iprm[I_NC]) ** 3,
+        packing=run.packing,
+        box=run.box,
+        cell_side=float(s.prm[P_ELL]),
+        events=events_,
+        events_per_s=events_ / wall if wall > 0 else math.nan,
+        events_per_collision=events_ / coll if coll else math.nan,
+        crossings=int(s.tally[T_CROSS]),
+        invalid_events=int(s.tally[T_INVALID]),
+        max_overlap=max(float(s.acc[A_OVERLAP]), run.final_overlap()),
+        contact_error=float(s.acc[A_CONTACT]),
+        tc_collisions=int(s.tally[T_TC]),
+        t_c=float(s.prm[P_TC]),
+        melt=melt,
         melt_s=melt_s,
-        final=final,
-        histograms=histograms(velocities(run.s), run.s.w) if histogram else None,
-        counts={
-            "events": int(run.s.tally[T_EVENTS]),
-            "crossings": int(run.s.tally[T_CROSS]),
-            "invalid": int(run.s.tally[T_INVALID]),
-            "tc": int(run.s.tally[T_TC]),
-        },
-        extrema=(float(run.s.acc[A_OVERLAP]), float(run.s.acc[A_CONTACT]), float(run.s.prm[P_TC])),
+        g_cs=run.g_cs,
+        omega_E_cs=observables.enskog_frequency(run.density, run.g_cs),
+        time=run.time if math.isfinite(run.time) else None,
+        log_time=math.log(run.time) if run.time > 0 else -math.inf,
+        tau_E=run.tau_E,
+        energy_drift=abs(run.energy() / run.energy0 - 1.0) if run.conservative else None,
     )

@@ -30,6 +30,8 @@ from .state import (
     A_V12,
     A_VIRIAL,
     K_CDIR,
+    KEEP_CHAOS,
+    KEEP_VIRIAL,
     P_BOX,
     P_ELL,
     P_ETA_N,
@@ -101,11 +103,12 @@ def _advance_clock(acc, now):
 
 
 @njit
-def collide(p, v, w, i, j, now, prm, spin, acc):
+def collide(p, v, w, i, j, now, prm, spin, keep, acc):
     """Collide i and j (both streamed to now) at contact, eqs. (1)-(4); True if TC made it elastic.
 
-    Records the contact error, the collisional virial r_ij . (v_i' - v_i), the pre-collision
-    |n . v_ij| and v_i . v_j (molecular chaos), and keeps sum v^2 and the clocks of T current.
+    Records the contact error and keeps sum v^2 and the clocks of T current.  The bits of keep
+    (state.KEEP_*) add the sums an observable asked for: the collisional virial r_ij . (v_i' - v_i)
+    (KEEP_VIRIAL) and the pre-collision |n . v_ij| and v_i . v_j (KEEP_CHAOS, molecular chaos).
     """
     box = prm[P_BOX]
     dx, dy, dz = p[i, X] - p[j, X], p[i, Y] - p[j, Y], p[i, Z] - p[j, Z]
@@ -120,9 +123,10 @@ def collide(p, v, w, i, j, now, prm, spin, acc):
     _advance_clock(acc, now)
     vix, viy, viz = p[i, VX], p[i, VY], p[i, VZ]
     vjx, vjy, vjz = p[j, VX], p[j, VY], p[j, VZ]
-    sqt = acc[A_SQT]
-    acc[A_GN] += abs((vix - vjx) * nx + (viy - vjy) * ny + (viz - vjz) * nz) / sqt
-    acc[A_V12] += (vix * vjx + viy * vjy + viz * vjz) / (sqt * sqt)
+    if keep & KEEP_CHAOS:
+        sqt = acc[A_SQT]
+        acc[A_GN] += abs((vix - vjx) * nx + (viy - vjy) * ny + (viz - vjz) * nz) / sqt
+        acc[A_V12] += (vix * vjx + viy * vjy + viz * vjz) / (sqt * sqt)
     before = vix * vix + viy * viy + viz * viz + vjx * vjx + vjy * vjy + vjz * vjz
     tc = prm[P_TC]
     elastic = now - p[i, T_LAST] < tc or now - p[j, T_LAST] < tc
@@ -130,7 +134,8 @@ def collide(p, v, w, i, j, now, prm, spin, acc):
         _collide(v, w, i, j, nx, ny, nz, 1.0, 0.0, prm[P_INV_Q], False)
     else:
         _collide(v, w, i, j, nx, ny, nz, prm[P_ETA_N], prm[P_ETA_T], prm[P_INV_Q], spin)
-    acc[A_VIRIAL] += d * ((p[i, VX] - vix) * nx + (p[i, VY] - viy) * ny + (p[i, VZ] - viz) * nz)
+    if keep & KEEP_VIRIAL:
+        acc[A_VIRIAL] += d * ((p[i, VX] - vix) * nx + (p[i, VY] - viy) * ny + (p[i, VZ] - viz) * nz)
     after = p[i, VX] ** 2 + p[i, VY] ** 2 + p[i, VZ] ** 2 + p[j, VX] ** 2 + p[j, VY] ** 2 + p[j, VZ] ** 2
     acc[A_V2] += after - before
     acc[A_SQT] = math.sqrt(max(acc[A_V2], 0.0) / (3.0 * prm[P_N]))

@@ -18,8 +18,8 @@ Granular Dynamics, ch. 3).  run() returns to Python after a given number of coll
 
 import math
 
-from numba import njit
-from numba.core import cgutils
+from llvmlite import ir
+from numba import njit, types
 from numba.extending import intrinsic
 
 from . import scheduler
@@ -30,6 +30,7 @@ from .state import (
     E_COLL,
     E_CROSS,
     EVENT_CAP,
+    I_KEEP,
     I_NC,
     I_SPIN,
     K_CDIR,
@@ -53,23 +54,27 @@ from .state import (
     X,
 )
 
+BORROWED_FIELDS = ("meminfo", "parent")  # of numba's array struct: nulled, so nothing is counted
+
 
 @intrinsic
 def borrow(typingctx, arr):
     """A view of arr without its meminfo, so passing it around costs no atomic reference counting.
 
     numba increfs every array argument of every call; in the event loop that was 60 % of the time.
-    The views live only inside run() and predict_all(), while their State holds the arrays.
+    The views live only inside run() and predict_all(), while their State holds the arrays.  Public
+    API only: numba.extending.intrinsic, the data model's field positions and llvmlite's builder.
     """
+    if not isinstance(arr, types.Array):
+        return None
 
     def codegen(context, builder, sig, args):
-        src = context.make_array(sig.args[0])(context, builder, value=args[0])
-        dst = context.make_array(sig.return_type)(context, builder)
-        for name in ("nitems", "itemsize", "data", "shape", "strides"):
-            setattr(dst, name, getattr(src, name))
-        dst.meminfo = cgutils.get_null_value(dst.meminfo.type)
-        dst.parent = cgutils.get_null_value(dst.parent.type)
-        return dst._getvalue()
+        model = context.data_model_manager[sig.args[0]]
+        view = args[0]
+        for name in BORROWED_FIELDS:
+            k = model.get_field_position(name)
+            view = builder.insert_value(view, ir.Constant(view.type.elements[k], None), k)
+        return view
 
     return arr(arr), codegen
 
@@ -193,7 +198,7 @@ def run(s, collisions, cap):
 def _collision(p, v, w, ev, ints, head, nxt, prm, iprm, acc, tk, ti, toff, tally, i, j, now):
     """Collision of i and j at now: the rule at contact, then both predicted afresh."""
     stream(p, j, now)
-    if collide(p, v, w, i, j, now, prm, iprm[I_SPIN] != 0, acc):
+    if collide(p, v, w, i, j, now, prm, iprm[I_SPIN] != 0, iprm[I_KEEP], acc):
         tally[T_TC] += 1
     ints[i, K_COUNT] += 1
     ints[j, K_COUNT] += 1

@@ -147,9 +147,7 @@ def build(rng, particles, packing, gas, spin, cell=None):
     check_memory(particles, nc)
     conservative = gas.conservative  # no dissipation, no collapse: no TC
     t_c = 0.0 if conservative else TC_FRACTION * mean_free_time(density, g)
-    s = state.allocate(
-        particles, box, nc, gas.eta_n, gas.eta_t, 1.0 / gas.q, t_c, spin
-    )
+    s = state.allocate(particles, box, nc, gas.eta_n, gas.eta_t, 1.0 / gas.q, t_c, spin)
     s.p[:, :3] = positions(rng, particles, box, packing)
     s.p[:, T_LAST] = -math.inf
     cells.fill(s.p, s.ints, s.head, s.nxt, s.prv, s.prm, nc)
@@ -172,7 +170,7 @@ def set_velocities(s, v, w):
 
 def renumber(s):
     """Particles in cell order (memory locality of the neighbour scans); the dynamics is unchanged."""
-    state.reorder(s)
+    cells.reorder(s)
     cells.relink(s.ints, s.head, s.nxt, s.prv, int(s.iprm[state.I_NC]))
     scheduler.build(s.tk, s.ti, s.toff)
 

@@ -19,6 +19,8 @@ import math
 import numpy as np
 from numba import njit
 
+from .arrays import aligned
+
 FAN = 8
 
 
@@ -40,8 +42,6 @@ def layout(n):
 
 def allocate(n):
     """(tk, ti, off) with every time at inf."""
-    from .state import aligned
-
     off, size = layout(n)
     return aligned(size, np.float64, math.inf), aligned(size, np.int64, 0), off
 

@@ -11,6 +11,9 @@ from collections import namedtuple
 
 import numpy as np
 
+from . import scheduler
+from .arrays import aligned
+
 SIGMA = 2.0  # contact distance 2a
 
 # Columns of the particle table p: one 64-byte row per particle (position at its own time t_i,
@@ -29,8 +32,10 @@ IROW = 8
 # prm: float parameters
 P_BOX, P_ELL, P_SIG, P_SIG2, P_ETA_N, P_ETA_T, P_INV_Q, P_TC, P_N = range(9)
 PRM = 9
-# iprm: integer parameters
-I_NC, I_SPIN = range(2)
+# iprm: integer parameters: cells per side, rough (spin changes), the per-collision sums to keep
+I_NC, I_SPIN, I_KEEP = range(3)
+# bits of iprm[I_KEEP]: the sums of dynamics.collide that an observable asked for (plugins.py)
+KEEP_VIRIAL, KEEP_CHAOS = 1, 2  # acc[A_VIRIAL]; acc[A_GN] and acc[A_V12]
 
 # acc: accumulators of the current sampling interval (reset by the driver), plus run-wide maxima
 (
@@ -57,27 +62,14 @@ OK, EVENT_CAP, NO_EVENTS, TIME_REVERSED = range(4)  # status codes of events.run
 State = namedtuple("State", "p w ev ints tk ti toff head nxt prv prm iprm acc tally")
 
 
-def aligned(shape, dtype, fill):
-    """An array whose first element sits on a 64-byte boundary, so that every 64-byte row of the
-    particle tables is one cache line (numpy's large allocations start 16 bytes past one)."""
-    dtype = np.dtype(dtype)
-    count = int(np.prod(shape))
-    raw = np.empty(count * dtype.itemsize + 64, dtype=np.uint8)
-    start = (-raw.ctypes.data) % 64
-    out = raw[start : start + count * dtype.itemsize].view(dtype).reshape(shape)
-    out[...] = fill
-    return out
-
-
 def bytes_per_particle(cells_per_particle):
     """Bytes of State per particle: p 64, w 24, slot 64, calendar ~18, lists 8, cell heads 4 each."""
     return ROW * 8 + 24 + 64 + 18 + 8 + 4 * cells_per_particle
 
 
 def allocate(n, box, nc, eta_n, eta_t, inv_q, t_c, spin):
-    """An empty State for n particles in a periodic cube of side box with nc^3 cells."""
-    from . import scheduler
-
+    """An empty State for n particles in a periodic cube of side box with nc^3 cells; no
+    per-collision sum is kept until iprm[I_KEEP] asks for it."""
     tk, ti, toff = scheduler.allocate(n)
     prm = np.zeros(PRM)
     prm[P_BOX], prm[P_ELL], prm[P_SIG], prm[P_SIG2] = box, box / nc, SIGMA, SIGMA * SIGMA
@@ -99,7 +91,7 @@ def allocate(n, box, nc, eta_n, eta_t, inv_q, t_c, spin):
         nxt=np.full(n, -1, dtype=np.int32),
         prv=np.full(n, -1, dtype=np.int32),
         prm=prm,
-        iprm=np.array([nc, int(bool(spin))], dtype=np.int64),
+        iprm=np.array([nc, int(bool(spin)), 0], dtype=np.int64),
         acc=np.zeros(ACC),
         tally=np.zeros(TALLY, dtype=np.int64),
     )
@@ -121,22 +113,3 @@ def positions(s, wrapped=True):
 def cells_of(s):
     """The (N, 3) view of the particles' cell coordinates."""
     return s.ints[:, K_CX : K_CZ + 1]
-
-
-def reorder(s):
-    """Renumber the particles in cell order, so that neighbours sit close in memory.
-
-    Every per-particle row is permuted and partners are renamed; the cell lists and the calendar
-    must be rebuilt afterwards (cells.relink, scheduler.build).  Events, their times and the
-    collision counters are unchanged, so the dynamics is too.
-    """
-    from . import cells
-
-    n = s.p.shape[0]
-    order = cells.cell_order(s.head, s.nxt, n)
-    inv = np.empty_like(order)
-    inv[order] = np.arange(n)
-    for a in (s.p, s.w, s.ev, s.ints, s.tk[:n].reshape(n, 1)):
-        cells.permute_rows(a, order, np.empty(a.shape, a.dtype))
-    part = s.ints[:, K_PARTNER]
-    part[:] = np.where(part >= 0, inv[np.maximum(part, 0)], -1)

@@ -8,5 +8,16 @@ from .initial import initial_state
 from .protocol import SHARED_KEYS, Engine, Section, SimStep
 from .result import CUMULANTS, OBSERVABLES, SimResult
 
-__all__ = ["CUMULANTS", "OBSERVABLES", "SHARED_KEYS", "Engine", "Gas", "Section", "SelfCheckError",
-           "SimResult", "SimStep", "histograms", "initial_state"]  # fmt: skip
+__all__ = [
+    "CUMULANTS",
+    "OBSERVABLES",
+    "SHARED_KEYS",
+    "Engine",
+    "Gas",
+    "Section",
+    "SelfCheckError",
+    "SimResult",
+    "SimStep",
+    "histograms",
+    "initial_state",
+]

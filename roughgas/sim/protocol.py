@@ -44,7 +44,8 @@ class SimStep:
     series: tuple  # tau values to report, () for none
     histogram: bool
     target: tuple = ()  # ((quantity, standard error), ...) the planner chose N and the window for
-    predicted_seconds: float = 0.0
+    predicted_seconds: float = 0.0  # in-process, including kernel_seconds
+    kernel_seconds: float = 0.0  # the kernel load, paid by the first step of its engine in a process
     budget: tuple = ()  # budget.Budget per observed steady quantity
 
     @property
@@ -54,14 +55,18 @@ class SimStep:
     def inputs(self):
         """Everything the run depends on (and nothing it does not), as JSON-ready values."""
         d = {f.name: getattr(self, f.name) for f in fields(self)}
-        for k in ("predicted_seconds", "budget", "target"):
+        for k in ("predicted_seconds", "kernel_seconds", "budget", "target"):
             d.pop(k)
         return json.loads(json.dumps(d))
 
     def identity(self):
         """What names the step in a store: its engine, point, seed number and variant."""
-        return {"engine": self.engine, "point": list(self.point), "seed": self.seed,
-                **{k: getattr(self, k) for k in self.VARIANT}}  # fmt: skip
+        return {
+            "engine": self.engine,
+            "point": list(self.point),
+            "seed": self.seed,
+            **{k: getattr(self, k) for k in self.VARIANT},
+        }
 
     @property
     def key(self):
@@ -85,8 +90,15 @@ class SimStep:
 
     @property
     def what(self):
-        wants = [w for w, on in (("steady means", self.observe), ("series", self.series),
-                                 ("histograms", self.histogram)) if on]  # fmt: skip
+        wants = [
+            w
+            for w, on in (
+                ("steady means", self.observe),
+                ("series", self.series),
+                ("histograms", self.histogram),
+            )
+            if on
+        ]
         en, et, q = self.point
         own = "".join(f"{k}={getattr(self, k):g}, " for k in self.VARIANT)
         return (
@@ -96,8 +108,14 @@ class SimStep:
 
     def public(self):
         """The step as `plan --json` prints it."""
-        row = {"particles": self.particles, "tau": self.tau, "discard": self.discard,
-               "window": self.window, "seed": self.seed, "key": self.key}  # fmt: skip
+        row = {
+            "particles": self.particles,
+            "tau": self.tau,
+            "discard": self.discard,
+            "window": self.window,
+            "seed": self.seed,
+            "key": self.key,
+        }
         row.update({k: getattr(self, k) for k in self.VARIANT})
         if self.target:
             row["target"] = dict(self.target)
@@ -135,12 +153,20 @@ class Engine:
     observables: tuple = ()
     extra_observe: tuple = ()  # observe.<name> entries only this engine serves
     targets: bool = False  # accuracy targets may choose its N and window
+    min_particles: int = 2  # the least N a target may choose
     quick_particles: int = 100_000
     tables: dict = {}  # table name -> columns
 
     def implied(self, observe):
         """True if the scene's observe asks for this engine even without its section."""
         return False
+
+    def max_particles(self):
+        """The largest N that fits in this machine's memory."""
+        return 10**10
+
+    def warm(self):
+        """Load (or compile) the engine's kernels, as a step would the first time in a process."""
 
     def variants(self, section):
         """The own inputs of the steps of one point and seed: a list of {field: value}."""
@@ -169,5 +195,3 @@ class Engine:
     def execute(self, step):
         """Run one step; returns {table name: rows}."""
         raise NotImplementedError
-
-

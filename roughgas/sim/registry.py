@@ -1,7 +1,10 @@
-"""The simulators: every `roughgas/<folder>/engine.py` with an ENGINE, found by name, plus any
-registered at run time (register), e.g. a test's toy engine.  Registry order is name order."""
+"""The simulators: every `roughgas/<folder>/engine.py` with an ENGINE, found by name, the modules
+named in $ROUGHGAS_ENGINES (comma-separated, each with an ENGINE: simulators that live outside the
+package, seen by worker processes too), and any registered at run time (register).  Registry
+order is name order."""
 
 import importlib
+import os
 import pkgutil
 from pathlib import Path
 
@@ -19,8 +22,9 @@ def _discover():
     root = Path(__file__).resolve().parent.parent
     for info in pkgutil.iter_modules([str(root)]):
         if info.ispkg and (root / info.name / "engine.py").is_file():
-            mod = importlib.import_module(f"roughgas.{info.name}.engine")
-            register(mod.ENGINE)
+            register(importlib.import_module(f"roughgas.{info.name}.engine").ENGINE)
+    for name in filter(None, os.environ.get("ROUGHGAS_ENGINES", "").split(",")):
+        register(importlib.import_module(name.strip()).ENGINE)
 
 
 def register(engine):

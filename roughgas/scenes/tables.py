@@ -1,16 +1,21 @@
-"""Result tables of a scene run: one schema per table, shared by the runner and the figures."""
+"""Result tables of a scene run: one schema per table, shared by the runner and the figures.
+
+The theory tables are declared here; a simulator declares its own (Engine.tables), and every
+simulator's steady table starts with the point, its own variant columns, the seed and STEADY_MEANS.
+"""
 
 import numpy as np
 
 import generated
 
+from ..sim import registry
+from ..sim.rows import POINT, SERIES, STEADY_MEANS
+
+__all__ = ["COEFFICIENT_NAMES", "POINT", "SERIES", "STEADY_MEANS", "THEORY_SCHEMAS", "Table", "columns",
+           "schema"]  # fmt: skip
+
 COEFFICIENT_NAMES = generated.COEFFICIENT_NAMES
-POINT = ("eps_n", "eps_t", "q")
-# the columns a DSMC and an MD step share (one row per step and seed)
-STEADY_MEANS = ("particles", "tau", "discard", "r", "r_err", "r_bias", "cos2", "cos2_err", "cos2_bias",
-                "collisions")  # fmt: skip
-SERIES = ("tau", "T", "R_over_T0", "r", "cos2")
-SCHEMAS = {
+THEORY_SCHEMAS = {
     "steady": (
         *POINT,
         "method",
@@ -34,37 +39,25 @@ SCHEMAS = {
         "log_T",
         "log_R_over_T0",
     ),
-    "dsmc_steady": (*POINT, "seed", *STEADY_MEANS),
-    "dsmc_series": (*POINT, "seed", *SERIES),
-    "md_steady": (
-        *POINT,
-        "packing",
-        "seed",
-        *STEADY_MEANS,
-        "events",
-        "g_cs",
-        "g_contact",
-        "g_contact_err",
-        "pressure",
-        "pressure_err",
-        "chaos_gn",
-        "chaos_v12",
-        "density_ratio",
-        "vortex_ratio",
-        "bulk",
-    ),
-    "md_series": (*POINT, "packing", "seed", *SERIES),
-    "histograms": (*POINT, "seed", "class", "bin_lo", "bin_hi", "density"),
 }
+
+
+def schema(name):
+    """The columns of a table: a theory table, or one a simulator declares."""
+    if name in THEORY_SCHEMAS:
+        return THEORY_SCHEMAS[name]
+    for eng in registry.engines():
+        if name in eng.tables:
+            return tuple(eng.tables[name])
+    names = [*THEORY_SCHEMAS, *(t for e in registry.engines() for t in e.tables)]
+    raise KeyError(f"unknown table {name!r}; tables: {', '.join(names)}")
 
 
 class Table:
     """Rows of one schema; values are plain Python scalars (JSON-ready)."""
 
     def __init__(self, name, rows=None):
-        if name not in SCHEMAS:
-            raise KeyError(f"unknown table {name!r}; tables: {', '.join(SCHEMAS)}")
-        self.name, self.columns, self.rows = name, SCHEMAS[name], list(rows or [])
+        self.name, self.columns, self.rows = name, schema(name), list(rows or [])
 
     def add(self, **values):
         missing = set(self.columns) - set(values)
@@ -89,6 +82,6 @@ def columns(results, name):
     t = results["tables"].get(name)
     if not t or not t["rows"]:
         return None
-    if tuple(t["columns"]) != SCHEMAS[name]:
-        raise ValueError(f"table {name}: columns {t['columns']} do not match the schema {SCHEMAS[name]}")
+    if tuple(t["columns"]) != schema(name):
+        raise ValueError(f"table {name}: columns {t['columns']} do not match the schema {schema(name)}")
     return {c: np.array(v) for c, v in zip(t["columns"], zip(*t["rows"]))}

@@ -1,7 +1,7 @@
 """Where a scene's simulation steps run: in this process, in a local process pool, or on a Dask
 cluster, behind the one interface of concurrent.futures.Executor.
 
-A step's random streams depend only on the step (execute.step_seed), and the DSMC is bit-for-bit
+A step's random streams depend only on the step (SimStep.random_seed), and the DSMC is bit-for-bit
 reproducible whatever its thread count, so every executor gives the same tables.  Each worker runs
 numba with `threads` threads (default: the cores divided by the workers), so that workers x
 threads <= cores.
@@ -11,13 +11,16 @@ import multiprocessing
 import os
 from concurrent.futures import Executor, Future, ProcessPoolExecutor
 
+from ..sim.threads import set_threads
+
 
 class ExecutorError(ValueError):
     """An executor cannot be created (bad option, missing extra, unreachable scheduler)."""
 
 
 class SerialExecutor(Executor):
-    """Runs each task at submission, in this process (the default)."""
+    """Runs each task at submission, in this process (the default); the future is done when
+    submit returns, so a done-callback (the runner's store) runs before the next step starts."""
 
     def submit(self, fn, /, *args, **kwargs):
         fut = Future()
@@ -30,17 +33,15 @@ class SerialExecutor(Executor):
         return fut
 
 
+def check_workers(workers, name="--workers"):
+    """ExecutorError unless workers is an integer >= 1."""
+    if isinstance(workers, bool) or not (isinstance(workers, int) and workers >= 1):
+        raise ExecutorError(f"{name} must be an integer >= 1; got {workers!r}")
+    return workers
+
+
 def threads_per_worker(workers):
     return max(1, (os.cpu_count() or 1) // max(1, workers))
-
-
-def set_threads(threads):
-    """numba threads of this process (no-op without numba)."""
-    try:
-        import numba
-    except ImportError:
-        return
-    numba.set_num_threads(max(1, min(int(threads), numba.config.NUMBA_NUM_THREADS)))
 
 
 def _init_worker(threads):
@@ -53,8 +54,7 @@ def _init_worker(threads):
 
 def process_pool(workers, threads=None):
     """A pool of `workers` fresh processes (spawned: safe with numba's OpenMP threads)."""
-    if not (isinstance(workers, int) and workers >= 1):
-        raise ExecutorError(f"--workers must be an integer >= 1; got {workers!r}")
+    check_workers(workers)
     threads = threads or threads_per_worker(workers)
     ctx = multiprocessing.get_context("spawn")
     return ProcessPoolExecutor(
@@ -84,6 +84,9 @@ def dask_client(scheduler, workers=None):
 
 def make(workers=None, dask=None, threads=None):
     """(executor, closer, n_workers, threads) for the CLI options; closer() shuts it down."""
+    for name, v in (("--workers", workers), ("--threads", threads)):
+        if v is not None:
+            check_workers(v, name)
     if dask:
         client = dask_client(dask, workers)
         n = len(client.scheduler_info()["workers"]) or workers or 1

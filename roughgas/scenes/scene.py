@@ -7,13 +7,15 @@
                  series = {tau = [...] or {from, to, num, log}, quantities = [...]}, histograms = true
     [theory]     methods = ["linear", "exact", "sonine1", "sonine2", "sonine3"],
                  coefficients = ["derived", "paper"], correlations = [true, false]
-    [dsmc]       particles, tau, discard, seeds, step; eps_n/eps_t/q override the gas (fewer
-                 points).  Without discard the planner chooses it from the theory's relaxation.
-    [md]         event-driven MD, as [dsmc] plus packing (volume fraction, a list sweeps it);
+    [<simulator>]  one section per simulator (roughgas.sim.registry: [dsmc], [md], ...), with the
+                 shared keys particles, tau, discard, seeds, step (eps_n/eps_t/q override the gas:
+                 fewer points; without discard the planner chooses it from the theory's
+                 relaxation) and the simulator's own keys (the MD's packing: a list sweeps it);
                  observe.spatial = ["g_contact", "pressure", "density", "vortex", "chaos"] asks for
                  what only the MD shows (and adds an MD with its defaults if there is no [md])
-    [accuracy]   ode_rtol; cos2_stderr, r_stderr (DSMC standard errors: the planner chooses N,
-                 the window and the discard) and max_seconds (refuse plans that cost more)
+    [accuracy]   ode_rtol; cos2_stderr, r_stderr (standard errors of a simulation that takes
+                 targets, the DSMC: the planner chooses N, the window and the discard) and
+                 max_seconds (refuse plans that cost more)
     [plot]       kind = "lines" | "map" | "map_r" | "series" | "coefficients" | "histogram" | "ratio",
                  x, y, by
 
@@ -27,9 +29,10 @@ from pathlib import Path
 import numpy as np
 import tomllib
 
-from . import parameters
+from .. import parameters
+from ..sim import SHARED_KEYS, Section, registry
 
-SECTIONS = {
+STATIC_SECTIONS = {
     "title": None,
     "figure": None,
     "note": None,
@@ -37,13 +40,10 @@ SECTIONS = {
     "initial": {"r0", "omega_zero", "cos2_0"},
     "observe": {"steady", "coefficients", "relaxation", "series", "histograms", "spatial"},
     "theory": {"methods", "coefficients", "correlations"},
-    "dsmc": {"eps_n", "eps_t", "q", "particles", "tau", "discard", "seeds", "step"},
-    "md": {"eps_n", "eps_t", "q", "particles", "packing", "tau", "discard", "seeds", "step"},
     "accuracy": {"ode_rtol", "cos2_stderr", "r_stderr", "max_seconds"},
     "plot": {"kind", "x", "y", "by"},
 }
 STEADY = ("cos2", "r", "x")
-SPATIAL = ("g_contact", "pressure", "density", "vortex", "chaos")  # MD only: what no DSMC can show
 METHODS = ("linear", "exact", "sonine1", "sonine2", "sonine3")  # sonineL: the Sonine closure level L
 SERIES = ("r", "cos2", "T", "R")
 PLOTS = ("lines", "map", "map_r", "series", "coefficients", "histogram", "ratio", "packing")
@@ -51,6 +51,25 @@ PLOTS = ("lines", "map", "map_r", "series", "coefficients", "histogram", "ratio"
 
 class SceneError(ValueError):
     """A scene file is invalid; the message names the key and what is allowed."""
+
+
+def sections():
+    """Every section a scene may have, with its keys: the fixed ones and one per simulator."""
+    out = dict(STATIC_SECTIONS)
+    for eng in registry.engines():
+        out[eng.name] = set(SHARED_KEYS) | set(eng.keys)
+    return out
+
+
+def spatial_choices():
+    """observe.spatial: the observables only some simulator shows."""
+    return tuple(k for eng in registry.engines() for k in eng.extra_observe)
+
+
+def __getattr__(name):  # SECTIONS, read like a constant, includes the registered simulators
+    if name == "SECTIONS":
+        return sections()
+    raise AttributeError(name)
 
 
 @dataclass(frozen=True)
@@ -104,27 +123,6 @@ class Theory:
 
 
 @dataclass(frozen=True)
-class DSMC:
-    grid: Grid
-    particles: int
-    tau: float
-    discard: float | None  # None: the planner chooses it from the theory's relaxation
-    seeds: int
-    step: float
-
-
-@dataclass(frozen=True)
-class MD:
-    grid: Grid
-    packing: tuple
-    particles: int
-    tau: float
-    discard: float | None
-    seeds: int
-    step: float
-
-
-@dataclass(frozen=True)
 class Accuracy:
     ode_rtol: float
     cos2_stderr: float | None = None
@@ -152,11 +150,14 @@ class Scene:
     initial: Initial
     observe: Observe
     theory: Theory
-    dsmc: DSMC | None
+    sims: tuple  # sim.Section per simulator the scene calls for, in registry order
     accuracy: Accuracy
     plot: Plot
     note: str = ""
-    md: MD | None = None
+
+    def section(self, name):
+        """The simulation section of that simulator, or None."""
+        return next((s for s in self.sims if s.engine == name), None)
 
 
 def _err(key, msg):
@@ -225,10 +226,11 @@ def _grid(prefix, spec, fallback=None):
 
 
 def _check_keys(data):
+    allowed = sections()
     for key in data:
-        if key not in SECTIONS:
-            _err(key, f"unknown section; allowed: {', '.join(SECTIONS)}")
-    for sec, keys in SECTIONS.items():
+        if key not in allowed:
+            _err(key, f"unknown section; allowed: {', '.join(allowed)}")
+    for sec, keys in allowed.items():
         if keys is None or sec not in data:
             continue
         if not isinstance(data[sec], dict):
@@ -270,7 +272,7 @@ def _observe(obs):
         relaxation=bool(obs.get("relaxation", False)),
         series=_series(obs["series"]) if "series" in obs else None,
         histograms=bool(obs.get("histograms", False)),
-        spatial=_choices("observe.spatial", obs.get("spatial", []), SPATIAL),
+        spatial=_choices("observe.spatial", obs.get("spatial", []), spatial_choices()),
     )
 
 
@@ -284,49 +286,58 @@ def _theory(th):
     )
 
 
-def _dsmc(d, grid, observe):
-    out = DSMC(
-        grid=_grid("dsmc", d, fallback=grid),
-        particles=_number("dsmc.particles", d.get("particles", 100_000), 2, 10**10, integer=True),
-        tau=float(_number("dsmc.tau", d.get("tau", 60.0), 1e-9, 1e9)),
-        discard=float(_number("dsmc.discard", d["discard"], 0, 1e9)) if "discard" in d else None,
-        seeds=_number("dsmc.seeds", d.get("seeds", 1), 1, 1000, integer=True),
-        step=float(_number("dsmc.step", d.get("step", 0.5), 1e-6, 2.0)),
+def _sim(eng, d, grid, observe):
+    """A simulator's section: the shared keys (defaults and limits from the engine) and its own."""
+    name, df = eng.name, eng.defaults
+    (plo, phi), (slo, shi) = eng.limits["particles"], eng.limits["step"]
+    own = []
+    for key, (default, parse_value) in eng.keys.items():
+        try:
+            own.append((key, parse_value(f"{name}.{key}", d.get(key, default))))
+        except ValueError as exc:
+            raise SceneError(str(exc)) from None
+    out = Section(
+        engine=name,
+        grid=_grid(name, d, fallback=grid),
+        particles=_number(f"{name}.particles", d.get("particles", df["particles"]), plo, phi, integer=True),
+        tau=float(_number(f"{name}.tau", d.get("tau", df["tau"]), 1e-9, 1e9)),
+        discard=float(_number(f"{name}.discard", d["discard"], 0, 1e9)) if "discard" in d else None,
+        seeds=_number(f"{name}.seeds", d.get("seeds", df["seeds"]), 1, 1000, integer=True),
+        step=float(_number(f"{name}.step", d.get("step", df["step"]), slo, shi)),
+        own=tuple(own),
     )
     if out.discard is not None and out.discard >= out.tau:
-        _err("dsmc.discard", f"must be < dsmc.tau = {out.tau:g}")
-    if not observe.histograms and not observe.steady and observe.series is None:
-        _err("dsmc", "a DSMC source needs a steady, series or histograms observable")
+        _err(f"{name}.discard", f"must be < {name}.tau = {out.tau:g}")
+    extra = set(eng.extra_observe) & set(observe.spatial)
+    if not (observe.histograms or observe.steady or observe.series is not None or extra):
+        words = ", ".join(("steady", "series", "histograms", *(["spatial"] if eng.extra_observe else [])))
+        _err(name, f"a {eng.title} source needs one of the observables {words}")
     return out
 
 
-def _md(d, grid, observe):
-    packing = _values("md.packing", d.get("packing", 0.0146))
-    if min(packing) <= 0 or max(packing) > 0.45:
-        _err("md.packing", f"a volume fraction must lie in (0, 0.45]; got {list(packing)}")
-    out = MD(
-        grid=_grid("md", d, fallback=grid),
-        packing=packing,
-        particles=_number("md.particles", d.get("particles", 8000), 2, 10**8, integer=True),
-        tau=float(_number("md.tau", d.get("tau", 60.0), 1e-9, 1e9)),
-        discard=float(_number("md.discard", d["discard"], 0, 1e9)) if "discard" in d else None,
-        seeds=_number("md.seeds", d.get("seeds", 1), 1, 1000, integer=True),
-        step=float(_number("md.step", d.get("step", 0.5), 1e-3, 10.0)),
+def _sims(data, grid, observe):
+    return tuple(
+        _sim(eng, data.get(eng.name, {}), grid, observe)
+        for eng in registry.engines()
+        if eng.name in data or eng.implied(observe)
     )
-    if out.discard is not None and out.discard >= out.tau:
-        _err("md.discard", f"must be < md.tau = {out.tau:g}")
-    if not (observe.histograms or observe.steady or observe.series is not None or observe.spatial):
-        _err("md", "an MD source needs a steady, series, histograms or spatial observable")
-    return out
 
 
-def _accuracy(acc, has_dsmc):
+def _accuracy(acc, sims, observe):
     vals = {"ode_rtol": float(_number("accuracy.ode_rtol", acc.get("ode_rtol", 1e-9), 1e-13, 1e-2))}
+    takers = [s.engine for s in sims if registry.get(s.engine).targets]
     for k in ("cos2_stderr", "r_stderr"):
         if k in acc:
             vals[k] = float(_number(f"accuracy.{k}", acc[k], 1e-9, 1.0))
-            if not has_dsmc:
-                _err(f"accuracy.{k}", "a DSMC standard error needs a [dsmc] source")
+            if not takers:
+                able = [e.name for e in registry.engines() if e.targets]
+                _err(f"accuracy.{k}", f"a standard-error target needs a [{'] or ['.join(able)}] source")
+            quantity = k.split("_")[0]
+            if quantity not in observe.steady:
+                _err(
+                    f"accuracy.{k}",
+                    f"targets the steady mean of {quantity}: add {quantity!r} to observe.steady",
+                )
     if "max_seconds" in acc:
         vals["max_seconds"] = float(_number("accuracy.max_seconds", acc["max_seconds"], 1e-3, 1e7))
     return Accuracy(**vals)
@@ -347,7 +358,10 @@ _PLOT_NEEDS = {
         lambda s: s.observe.series is not None and set(s.theory.correlations) == {True, False},
         "observe.series and theory.correlations = [true, false]",
     ),
-    "packing": (lambda s: s.md is not None and bool(s.observe.spatial), "an [md] source and observe.spatial"),
+    "packing": (
+        lambda s: s.section("md") is not None and bool(s.observe.spatial),
+        "an [md] source and observe.spatial",
+    ),
 }
 
 
@@ -382,10 +396,10 @@ def parse(data, path="<scene>"):
         _err("gas", "required: [gas] with eps_n, eps_t and q")
     grid = _grid("gas", data["gas"])
     observe = _observe(data.get("observe", {}))
-    dsmc = _dsmc(data["dsmc"], grid, observe) if "dsmc" in data else None
-    md = _md(data.get("md", {}), grid, observe) if "md" in data or observe.spatial else None
-    if dsmc is None and md is None and observe.histograms:
-        _err("observe.histograms", "f(|cos theta|) needs a [dsmc] or [md] source")
+    sims = _sims(data, grid, observe)
+    if observe.histograms and not any("histograms" in registry.get(s.engine).tables for s in sims):
+        able = [e.name for e in registry.engines() if "histograms" in e.tables]
+        _err("observe.histograms", f"f(|cos theta|) needs a [{'] or ['.join(able)}] source")
     sc = Scene(
         title=str(data.get("title", Path(path).stem)),
         path=str(path),
@@ -393,11 +407,10 @@ def parse(data, path="<scene>"):
         initial=_initial(data.get("initial", {})),
         observe=observe,
         theory=_theory(data.get("theory", {})),
-        dsmc=dsmc,
-        accuracy=_accuracy(data.get("accuracy", {}), dsmc is not None),
+        sims=sims,
+        accuracy=_accuracy(data.get("accuracy", {}), sims, observe),
         plot=_plot(data.get("plot", {}), observe),
         note=str(data.get("note", "")),
-        md=md,
     )
     fits, needs = _PLOT_NEEDS[sc.plot.kind]
     if not fits(sc):

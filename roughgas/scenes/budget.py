@@ -22,7 +22,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import theory
+from .. import theory
 
 QUANTITIES = ("r", "cos2")
 BIAS_SHARE = 0.25  # the transient bias stays below this fraction of the statistical error

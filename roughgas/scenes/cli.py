@@ -1,9 +1,26 @@
 """`python -m roughgas plan|run SCENE`: the plan (steps, error budgets, predicted wall time for the
 chosen workers, steps already done in --out) and the run (on this process, --workers N local
-processes or a --dask cluster; resumable from OUT/steps/)."""
+processes or a --dask cluster; resumable from OUT/steps/).  Planning and the step store are the
+runner's (runner.make_plan, runner.stored); this module only maps options and prints."""
 
+import argparse
 import json
 import sys
+
+from . import executors, runner
+from . import plan as plan_mod
+from .scene import load
+
+
+def positive_int(text):
+    """argparse type: an integer >= 1 (exit 2 with the option's name otherwise)."""
+    try:
+        value = int(text)
+    except ValueError:
+        value = None
+    if value is None or value < 1:
+        raise argparse.ArgumentTypeError(f"must be an integer >= 1; got {text!r}")
+    return value
 
 
 def add_parsers(sub):
@@ -13,11 +30,14 @@ def add_parsers(sub):
     ):
         p = sub.add_parser(name, help=text)
         p.add_argument("scene", help="scene file (TOML), e.g. scenes/fig02-cos2-eps_t.toml")
-        p.add_argument("--quick", action="store_true", help="the quick preset (DSMC N <= 1e5)")
-        p.add_argument("--workers", type=int, default=None, help="local worker processes (default: this one)")
+        p.add_argument("--quick", action="store_true", help="the quick preset (each simulator's small N)")
+        p.add_argument("--workers", type=positive_int, default=None, help="local worker processes (>= 1)")
         p.add_argument("--dask", default=None, help="a Dask scheduler address, or 'local' for a LocalCluster")
         p.add_argument(
-            "--threads", type=int, default=None, help="numba threads per worker (default: cores/workers)"
+            "--threads",
+            type=positive_int,
+            default=None,
+            help="numba threads per worker (default: cores/workers)",
         )
         if name == "plan":
             p.add_argument("--json", action="store_true", help="print the plan as one JSON object")
@@ -29,10 +49,22 @@ def add_parsers(sub):
             p.add_argument("--fresh", action="store_true", help="ignore the steps finished in --out")
 
 
+def _print_step(s):
+    print(f"  {s['kind']:>9}  {s['predicted_seconds']:8.2f} s  {s['what']}")
+    if "window" in s:
+        target = f" for the target {s['target']}" if "target" in s else ""
+        print(f"{'':23}N = {s['particles']}, window {s['window']:.4g}, discard {s['discard']:.3g}{target}")
+    for q, b in s.get("budget", {}).items():
+        print(
+            f"{'':23}{q}: stderr {b['stderr']:.2g}, transient bias <= {b['bias']:.2g}, total"
+            f" {b['total']:.2g}" + ("" if b["reliable"] else " (window short: error bar uncertain)")
+        )
+
+
 def _print_plan(pl, sched):
     print(
         f"{pl['scene']}: {len(pl['steps'])} steps, predicted {pl['predicted_seconds']:.1f} s of work"
-        f" (of which {pl['startup_seconds']:.2f} s start-up)"
+        f" (of which {pl['startup_seconds']:.2f} s for the process)"
     )
     if sched["workers"] > 1 or sched["steps_done"]:
         print(
@@ -40,20 +72,10 @@ def _print_plan(pl, sched):
             f" {sched['critical_path']:.1f} s); {sched['steps_done']} step(s) already done,"
             f" {sched['steps_to_run']} to run"
         )
-    if "chosen" in pl:
-        ch = pl["chosen"]
-        print(
-            f"  accuracy {ch['target']}: chosen N = {ch['particles']}, averaging window tau ="
-            f" {ch['tau_avg']:.3g},"
-            f" discard = {ch['discard']:.3g}"
-        )
     for s in pl["steps"]:
-        print(f"  {s['kind']:>9}  {s['predicted_seconds']:8.2f} s  {s['what']}")
-        for q, b in s.get("budget", {}).items():
-            print(
-                f"{'':23}{q}: stderr {b['stderr']:.2g}, transient bias <= {b['bias']:.2g}, total"
-                f" {b['total']:.2g}" + ("" if b["reliable"] else " (window short: error bar uncertain)")
-            )
+        _print_step(s)
+    for w in pl["notes"]:
+        print(f"  note: {w}")
     for w in pl["warnings"]:
         print(f"  warning: {w}")
 
@@ -65,30 +87,21 @@ def _workers(args):
 
 
 def run(args):
-    from . import cost, executors, runner
-    from . import plan as plan_mod
-    from .scene import load
-    from .store import StepStore
-
     sc = load(args.scene)
     if args.command == "run":
         runner.prepare_output(args.out)
     workers = _workers(args)
     threads = args.threads or (executors.threads_per_worker(workers) if workers > 1 else None)
-    model = cost.load(threads=threads) if (sc.dsmc is not None or sc.md is not None) else None
-    pl = plan_mod.make(sc, cost=model)
-    if args.quick:
-        pl = plan_mod.quick(pl, cost=model)
-    store = StepStore(args.out) if args.out and not getattr(args, "fresh", False) else None
-    done = {s.key for s in pl.steps if s.kind in ("dsmc", "md") and store and store.load(s)}
-    sched = plan_mod.schedule(pl, workers, done)
+    cost = runner.cost_mod.load(engines=[s.engine for s in sc.sims], threads=threads) if sc.sims else None
+    pl = runner.make_plan(sc, quick=args.quick, cost=cost)
     if args.command == "plan":
+        sched = plan_mod.schedule(pl, workers, runner.stored(pl, args.out))
         if args.json:
             print(json.dumps({**pl.public(), "schedule": sched}))
         else:
             _print_plan(pl.public(), sched)
         return 0
-    for w in pl.warnings:
+    for w in (*pl.notes, *pl.warnings):
         print(f"warning: {w}", file=sys.stderr)
     ex, close, n, t = executors.make(args.workers, args.dask, args.threads)
     try:

@@ -2,14 +2,20 @@
 
 from pathlib import Path
 
-import matplotlib
+import numpy as np
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
+from ..atomic import replacing
+from .tables import COEFFICIENT_NAMES, columns
 
-from .atomic import replacing  # noqa: E402
-from .tables import COEFFICIENT_NAMES, columns  # noqa: E402
+try:  # the optional 'plot' extra
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    AVAILABLE = True
+except ImportError:
+    AVAILABLE = False
 
 STYLE = {
     ("linear", "derived"): "-",

@@ -1,0 +1,284 @@
+"""Predicted wall time of a scene run, calibrated on the machine that runs it.
+
+    process = startup (interpreter, imports) + output (writing the figures)
+    step    = scale x (Engine.seconds(constants, step) + kernel, the kernel load only for the
+              first step of its engine in a process)
+
+Each simulator measures its own constants (Engine.calibrate, a few seconds); the kernel load and
+the process costs are timed in fresh processes.  Calibrations are cached per machine, numba
+threads, library versions and simulator source, in $ROUGHGAS_CACHE or ~/.cache/roughgas; one
+taken while other processes loaded the machine is used but not cached.  These machines change
+speed between sessions, so every calibration stores a short BASELINE workload's time: at every
+load the baseline runs again (about 0.1 s) and, where the machine now runs it more than
+RESCALE_ABOVE slower or faster, every prediction is scaled by the ratio and the model says so.
+"""
+
+import hashlib
+import json
+import math
+import os
+import platform
+import subprocess
+import sys
+import time
+from dataclasses import asdict, dataclass, field, replace
+from pathlib import Path
+
+import numpy as np
+
+from ..atomic import write_text
+from ..sim import registry
+from ..sim.threads import get_threads
+
+RESCALE_ABOVE = 0.2  # relative change of the baseline that rescales the predictions
+CACHE_VERSION = 3
+
+
+@dataclass(frozen=True)
+class EngineCost:
+    """One simulator's calibrated constants on this machine (Engine.calibrate) and its kernel load."""
+
+    name: str
+    params: dict
+    kernel: float
+    baseline: float  # the baseline's seconds when these were measured
+    busy: bool = False
+
+
+@dataclass(frozen=True)
+class CostModel:
+    startup: float  # seconds, once per process (interpreter, imports)
+    output: float  # writing the figures of a run
+    baseline: float  # the baseline's seconds when the process costs were measured
+    engines: dict = field(default_factory=dict)  # name -> EngineCost
+    now: float | None = None  # the baseline's seconds at load (None: not measured)
+    busy: bool = False
+    notes: tuple = ()
+
+    def scale(self, baseline):
+        """now / then for a calibration taken at `baseline`, or 1 within RESCALE_ABOVE."""
+        if self.now is None or not baseline:
+            return 1.0
+        ratio = self.now / baseline
+        return ratio if abs(ratio - 1.0) > RESCALE_ABOVE else 1.0
+
+    def step_seconds(self, step, first=False):
+        """In-process seconds of a simulation step; first: it loads its engine's kernels."""
+        ec = self.engines[step.engine]
+        own = registry.get(step.engine).seconds(ec.params, step) + (ec.kernel if first else 0.0)
+        return self.scale(ec.baseline) * own
+
+    def kernel_seconds(self, name):
+        ec = self.engines[name]
+        return self.scale(ec.baseline) * ec.kernel
+
+    def process_seconds(self, figures=True):
+        return self.scale(self.baseline) * (self.startup + (self.output if figures else 0.0))
+
+
+def baseline_seconds(repeats=5):
+    """The fastest of `repeats` runs of a fixed workload of about 20 ms: numpy draws, a gather, a
+    reduction and a sort, as a simulation's sweep does, and a plain Python loop."""
+    best = math.inf
+    for _ in range(repeats):
+        rng = np.random.default_rng(0)
+        t0 = time.perf_counter()
+        x = rng.normal(size=(100_000, 3))[rng.permutation(100_000)]
+        np.sort(np.einsum("ij,ij->i", x, x))
+        acc = 0.0
+        for i in range(20_000):
+            acc += i * 0.5
+        best = min(best, time.perf_counter() - t0)
+    return best
+
+
+def cache_dir():
+    env = os.environ.get("ROUGHGAS_CACHE")
+    if env:
+        return Path(env)
+    return Path(os.environ.get("XDG_CACHE_HOME", Path.home() / ".cache")) / "roughgas"
+
+
+def _cpu_model():
+    try:
+        with open("/proc/cpuinfo") as fh:
+            for line in fh:
+                if line.startswith("model name"):
+                    return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or platform.machine()
+
+
+def _versions():
+    parts = [np.__version__, sys.version.split()[0]]
+    try:
+        import numba
+
+        parts.append(numba.__version__)
+    except ImportError:
+        parts.append("no numba")
+    return parts
+
+
+def machine_key(name, threads=None):
+    """A hash of what a cost depends on: machine, libraries, threads, and the engine's source."""
+    parts = [
+        str(CACHE_VERSION),
+        platform.node(),
+        platform.machine(),
+        _cpu_model(),
+        str(os.cpu_count()),
+        name,
+        *_versions(),
+    ]
+    if name != "process":
+        parts.append(str(get_threads() if threads is None else int(threads)))
+        parts += [hashlib.sha256(p.read_bytes()).hexdigest() for p in registry.get(name).sources()]
+    return hashlib.sha256("\0".join(parts).encode()).hexdigest()[:16]
+
+
+def _timed(code):
+    t0 = time.perf_counter()
+    subprocess.run([sys.executable, "-c", code], check=True, capture_output=True)
+    return time.perf_counter() - t0
+
+
+def _fresh(code, base="pass", repeats=2):
+    """Seconds a fresh process needs for `code` beyond `base` (the fastest of `repeats`)."""
+    return max(0.0, min(_timed(code) - _timed(base) for _ in range(repeats)))
+
+
+OUTPUT_CODE = (
+    "import matplotlib; matplotlib.use('Agg'); import matplotlib.pyplot as plt, tempfile, os\n"
+    "fig, ax = plt.subplots(1, 2, figsize=(10, 4)); ax[0].plot([0, 1], [0, 1], label='a');"
+    " ax[0].legend(); ax[1].errorbar([0, 1], [1, 0], yerr=[0.1, 0.1])\n"
+    "fig.savefig(os.path.join(tempfile.mkdtemp(), 'f.png'), dpi=120)"
+)
+
+
+def cpu_seconds():
+    """(busy CPU seconds of the whole machine, CPU seconds of this process and its waited-for
+    children), or None where /proc/stat is missing.  Steal time counts as busy: the hypervisor's."""
+    try:
+        with open("/proc/stat") as f:
+            ticks = [int(x) for x in f.readline().split()[1:]]
+        hz = os.sysconf("SC_CLK_TCK")
+    except (OSError, ValueError):
+        return None
+    idle = ticks[3] + (ticks[4] if len(ticks) > 4 else 0)  # idle and iowait
+    t = os.times()
+    return (sum(ticks[:8]) - idle) / hz, t.user + t.system + t.children_user + t.children_system
+
+
+def others_busy(before, wall, share=0.2, after=None):
+    """True if, since `before` (a cpu_seconds() reading), other processes used more than `share`
+    of the machine's cores over `wall` seconds.  Without /proc/stat: the 1-minute load average
+    above a third of the cores (which also counts this process's own recent work)."""
+    after = cpu_seconds() if after is None else after
+    if before is None or after is None:
+        try:
+            return os.getloadavg()[0] > 0.34 * (os.cpu_count() or 1)
+        except OSError:
+            return False
+    others = (after[0] - before[0]) - (after[1] - before[1])
+    return others > share * wall * (os.cpu_count() or 1)
+
+
+def _process_costs():
+    before, t0 = cpu_seconds(), time.perf_counter()
+    base = baseline_seconds()
+    startup = _fresh("import roughgas.scenes.runner", base="pass") + _timed("pass")
+    try:
+        output = _fresh(OUTPUT_CODE)
+    except subprocess.CalledProcessError:  # no matplotlib: a run writes no figure
+        output = 0.0
+    busy = others_busy(before, time.perf_counter() - t0)
+    return {"startup": startup, "output": output, "baseline": base, "busy": busy}
+
+
+def _engine_costs(name, threads):
+    eng = registry.get(name)
+    before, t0 = cpu_seconds(), time.perf_counter()
+    base = baseline_seconds()
+    params = eng.calibrate(threads=threads)
+    mod = type(eng).__module__
+    kernel = _fresh(f"import {mod} as m; m.ENGINE.warm()", base=f"import {mod}")
+    busy = others_busy(before, time.perf_counter() - t0)
+    return EngineCost(name, params, kernel, base, busy)
+
+
+def _cached(path):
+    try:
+        return json.loads(path.read_text()) if path.is_file() else None
+    except ValueError:
+        return None  # damaged: calibrate again
+
+
+def _store(path, data):
+    try:
+        write_text(path, json.dumps(data, indent=1, sort_keys=True) + "\n")
+    except OSError:
+        pass  # an unwritable cache only costs a calibration next time
+
+
+def _say(notify, text):
+    if notify:
+        sys.stderr.write(text + "\n")
+
+
+def _load_engine(name, threads, calibrate, notify):
+    path = cache_dir() / f"cost-{name}-{machine_key(name, threads)}.json"
+    data = _cached(path)
+    if data is not None:
+        return EngineCost(**data)
+    if not calibrate:
+        return None
+    _say(notify, f"calibrating the {name} cost model on this machine (once, cached in {path.parent}) ...")
+    ec = _engine_costs(name, threads)
+    if ec.busy:
+        _say(notify, f"  the machine is busy: the {name} calibration is used but not cached")
+    else:
+        _store(path, asdict(ec))
+    return ec
+
+
+def load(engines=None, threads=None, calibrate=True, notify=True):
+    """The cost model of this machine for the named engines (default: all), at `threads` numba
+    threads.  calibrate=False: None unless every part is cached (the dsmc and md commands never
+    calibrate implicitly)."""
+    names = [e.name for e in registry.engines()] if engines is None else list(engines)
+    path = cache_dir() / f"cost-process-{machine_key('process')}.json"
+    proc = _cached(path)
+    if proc is None:
+        if not calibrate:
+            return None
+        proc = _process_costs()
+        if not proc["busy"]:
+            _store(path, proc)
+    parts = {n: _load_engine(n, threads, calibrate, notify) for n in names}
+    if any(p is None for p in parts.values()):
+        return None
+    model = CostModel(
+        proc["startup"],
+        proc["output"],
+        proc["baseline"],
+        parts,
+        now=baseline_seconds(),
+        busy=proc["busy"] or any(p.busy for p in parts.values()),
+    )
+    return _with_notes(model)
+
+
+def _with_notes(model):
+    notes = []
+    for what, base in (("process", model.baseline), *((n, e.baseline) for n, e in model.engines.items())):
+        s = model.scale(base)
+        if s != 1.0:
+            notes.append(
+                f"this machine runs the baseline {s:.2f}x as long as when the {what} costs were"
+                " calibrated: their predictions are rescaled"
+            )
+    if model.busy:
+        notes.append("a calibration was taken while the machine was busy: times may be off")
+    return replace(model, notes=tuple(notes))

@@ -1,0 +1,263 @@
+"""Turn a scene into the cheapest plan that answers it: typed steps that carry all their inputs.
+
+A theory-only scene has no simulation step; a steady-state scene records no series; histograms are
+a flag of the simulation step that needs them; a sweep is one vectorised theory call per (method,
+coefficients).  Simulation steps are one per (point, variant, seed) of each simulator the scene
+calls for (roughgas.sim.registry), independent of each other and priced by that simulator's own
+cost model.  For every steady mean the plan holds its error budget (budget.py): the predicted
+standard error and the transient bias left after the discard, which the planner chooses from the
+theory's relaxation.  make() changes nothing it is given; presets such as quick() transform a plan.
+"""
+
+import math
+from dataclasses import replace
+
+import numpy as np
+
+from .. import theory
+from ..sim import SimStep, registry
+from . import budget
+from . import cost as cost_mod
+from .steps import CoefficientsStep, EvolveStep, Plan, RelaxationStep, SteadyStep
+
+__all__ = [
+    "CoefficientsStep",
+    "EvolveStep",
+    "Plan",
+    "PlanError",
+    "RelaxationStep",
+    "SteadyStep",
+    "make",
+    "quick",
+    "schedule",
+]
+
+# Theory steps take milliseconds; these orders of magnitude only rank them in the plan.
+THEORY_PER_POINT = {"linear": 2e-7, "exact": 4e-6, "sonine1": 3e-4, "sonine2": 5e-4, "sonine3": 3e-3}
+THEORY_OVERHEAD = 0.002
+ODE_PER_CURVE = 0.01
+MIN_WINDOW = 20.0
+
+
+class PlanError(ValueError):
+    """The scene's accuracy target cannot be met (within max_seconds, memory, or at all)."""
+
+
+def _theory_steps(scene):
+    pts, obs, th = tuple(scene.grid.points()), scene.observe, scene.theory
+    n = len(pts)
+    steps = []
+    if obs.steady:
+        for m in th.methods:
+            for c in th.coefficients if not m.startswith("sonine") else ("derived",):
+                steps.append(SteadyStep(m, c, pts, THEORY_OVERHEAD + THEORY_PER_POINT[m] * n))
+    if obs.coefficients:
+        steps += [CoefficientsStep(c, pts, THEORY_OVERHEAD + 1e-7 * n) for c in th.coefficients]
+    if obs.relaxation:
+        steps += [RelaxationStep(c, pts, THEORY_OVERHEAD + 5e-7 * n) for c in th.coefficients]
+    if obs.series is not None:
+        r0 = _r0s(scene.initial, pts)
+        for c in th.coefficients:
+            for corr in th.correlations:
+                steps.append(
+                    EvolveStep(
+                        c,
+                        corr,
+                        pts,
+                        r0,
+                        scene.initial.cos2_0,
+                        obs.series.tau,
+                        scene.accuracy.ode_rtol,
+                        ODE_PER_CURVE * n,
+                    )
+                )
+    return steps
+
+
+def _r0s(initial, points):
+    """R/T at the start for every point: "steady" is the exact theory's r_inf there."""
+    if initial.r0 != "steady":
+        return tuple(float(initial.r0) for _ in points)
+    en, et, q = (np.array(v) for v in zip(*points))
+    rough = et < 1.0
+    r = np.ones(len(points))
+    if np.any(rough):
+        r[rough] = np.atleast_1d(theory.steady_state(en[rough], et[rough], q[rough], method="exact").r)
+    return tuple(map(float, r))
+
+
+def _for_target(rel, targets, quantities, seeds, eng):
+    """(particles per seed, window, discard) meeting the standard-error targets at least cost."""
+    window = max(MIN_WINDOW, rel.reliable_window())  # long enough for a reliable error bar
+    need = max(budget.stderr(rel, k, 1, 1) ** 2 / s**2 for k, s in targets.items())  # = N window
+    particles = min(max(eng.min_particles, math.ceil(need / window / seeds)), eng.max_particles())
+    window = max(window, need / (particles * seeds))
+    bias_budget = {k: targets.get(k, budget.stderr(rel, k, particles * seeds, window)) for k in quantities}
+    discard = budget.choose_discard(rel, quantities, particles * seeds, window, bias_budget)
+    return particles, window, discard
+
+
+def _explicit(rel, sec, quantities, warnings, point):
+    """(discard, window) of a scene that gives N and tau; warns where the budget does not hold."""
+    if sec.discard is not None:
+        discard = sec.discard
+    else:
+        discard = budget.MIN_DISCARD
+        for _ in range(8):  # the window depends on the discard: a few fixed-point passes
+            window = max(sec.tau - discard, 1e-9)
+            discard = budget.choose_discard(rel, quantities, sec.particles * sec.seeds, window)
+        if discard > 0.5 * sec.tau:
+            warnings.append(
+                f"{point}: {sec.engine}.tau = {sec.tau:g} is too short for the transient: it needs a"
+                f" discard of {discard:.3g}; using {0.5 * sec.tau:.3g} (lengthen {sec.engine}.tau to at"
+                f" least {2 * discard:.3g})"
+            )
+            discard = 0.5 * sec.tau
+    window, n = sec.tau - discard, sec.particles * sec.seeds
+    for b in budget.budgets(rel, quantities, n, discard, window).values():
+        if b.bias > 1.05 * budget.BIAS_SHARE * b.stderr:  # 5 %: the fixed point of discard and window
+            enough = budget.choose_discard(rel, (b.quantity,), n, window)
+            warnings.append(
+                f"{point}: the discard {discard:.3g} leaves a transient bias of up to {b.bias:.2g} in"
+                f" {b.quantity}, above {budget.BIAS_SHARE:g} x its standard error {b.stderr:.2g};"
+                f" a discard of {enough:.3g} would keep it"
+            )
+        if not b.reliable:
+            warnings.append(
+                f"{point}: the window {window:.3g} holds fewer than {budget.RELIABLE_TIMES:g} correlation"
+                f" times of {b.quantity} ({rel.tau_int(b.quantity):.3g} each): its error bar is uncertain"
+            )
+    return discard, window
+
+
+def _runs(scene, sec, eng, warnings):
+    """(point, r0, particles, tau, discard, target, budget) of every point of a section."""
+    obs = scene.observe
+    quantities = tuple(k for k in budget.QUANTITIES if k in obs.steady)
+    targets = scene.accuracy.targets() if eng.targets else {}
+    points = sec.grid.points()
+    series_end = max(obs.series.tau) if obs.series is not None else 0.0
+    for point, r0 in zip(points, _r0s(scene.initial, points)):
+        rough = point[1] < 1.0
+        rel = budget.relaxation(point, r0) if quantities and rough else None
+        particles, discard = sec.particles, sec.discard or 0.0
+        window = sec.tau - discard
+        if targets and rel is None:
+            raise PlanError(
+                f"accuracy targets {targets} at {point}: smooth spheres (eps_t = 1) have no steady r"
+            )
+        if targets:
+            particles, window, discard = _for_target(rel, targets, quantities, sec.seeds, eng)
+        elif rel is not None:
+            discard, window = _explicit(rel, sec, quantities, warnings, point)
+        tau = max(discard + window, series_end)
+        bud = tuple(budget.budgets(rel, quantities, particles * sec.seeds, discard, tau - discard).values())
+        yield point, r0, particles, tau, discard, tuple(sorted(targets.items())), bud, quantities
+
+
+def _sim_steps(scene, sec, cost, warnings):
+    """One step per (point, variant, seed) of a simulation section, priced by its engine's model."""
+    eng, obs, steps = registry.get(sec.engine), scene.observe, []
+    for point, r0, particles, tau, discard, target, bud, quantities in _runs(scene, sec, eng, warnings):
+        for variant in eng.variants(sec):
+            for seed in range(sec.seeds):
+                step = eng.step_type(
+                    point=point,
+                    seed=seed,
+                    particles=particles,
+                    tau=tau,
+                    discard=discard,
+                    step=sec.step,
+                    r0=r0,
+                    omega_zero=scene.initial.omega_zero,
+                    observe=quantities,
+                    series=tuple(obs.series.tau) if obs.series is not None else (),
+                    histogram=obs.histograms and "histograms" in eng.tables,
+                    target=target,
+                    budget=bud,
+                    **variant,
+                    **eng.own_inputs(scene, sec, variant),
+                )
+                steps.append(_priced(step, cost, first=not steps))
+    return steps
+
+
+def _priced(step, cost, first=False):
+    kernel = cost.kernel_seconds(step.engine) if first else 0.0
+    return replace(step, predicted_seconds=cost.step_seconds(step, first), kernel_seconds=kernel)
+
+
+def make(scene, cost=None):
+    """The plan of a scene.  cost: a cost.CostModel (default: this machine's, calibrated once)."""
+    steps, warnings, notes, startup = _theory_steps(scene), [], (), 0.0
+    if scene.sims:
+        if cost is None:
+            cost = cost_mod.load(engines=[s.engine for s in scene.sims])
+        for sec in scene.sims:
+            steps += _sim_steps(scene, sec, cost, warnings)
+        notes, startup = cost.notes, cost.process_seconds()
+    plan = Plan(scene.title, tuple(steps), startup, tuple(warnings), tuple(notes))
+    limit = scene.accuracy.max_seconds
+    if limit is not None and plan.predicted_seconds > limit:
+        targets = scene.accuracy.targets()
+        what = f"accuracy target {targets} " if targets else "the plan "
+        biggest = max(plan.simulations(), key=lambda s: s.predicted_seconds, default=None)
+        raise PlanError(
+            f"{what}is predicted to take {plan.predicted_seconds:.3g} s > accuracy.max_seconds = {limit:g}"
+            + (f" (the longest step: {biggest.what})" if biggest else "")
+        )
+    return plan
+
+
+def quick(plan, cost=None):
+    """The quick preset: each simulator's steps capped at its quick_particles; budgets and times
+    follow, each from its own engine's cost model."""
+    sims = plan.simulations()
+    if cost is None and sims:
+        cost = cost_mod.load(engines=sorted({s.engine for s in sims}))
+    steps, warnings, seen = [], list(plan.warnings), set()
+    for s in plan.steps:
+        cap = registry.get(s.engine).quick_particles if isinstance(s, SimStep) else None
+        if cap is None or s.particles <= cap:
+            steps.append(_priced(s, cost, s.kernel_seconds > 0) if cap is not None else s)
+            continue
+        rel = budget.relaxation(s.point, s.r0) if s.observe else None
+        bud = tuple(budget.budgets(rel, s.observe, cap, s.discard, s.window).values())
+        steps.append(_priced(replace(s, particles=cap, budget=bud), cost, s.kernel_seconds > 0))
+        if (s.engine, s.point) not in seen:
+            seen.add((s.engine, s.point))
+            errs = ", ".join(f"{b.quantity} {b.stderr:.2g}" for b in bud)
+            warnings.append(
+                f"quick: {s.engine} at {s.point} runs N = {cap} instead of {s.particles}"
+                + (f"; predicted standard errors now {errs}" if errs else "")
+            )
+    return replace(plan, steps=tuple(steps), warnings=tuple(warnings))
+
+
+def schedule(plan, workers=1, done=frozenset()):
+    """Predicted wall time of a run on `workers` workers: {"total", "critical_path", "wall", ...}.
+
+    total: the sum over steps; critical_path: the longest single step; wall: greedy list scheduling
+    of the simulation steps (longest first) over the workers, each worker loading the kernels of
+    the engines it runs, plus the process start-up (once more for the pool) and the theory steps.
+    done: keys of the steps already stored in --out, left out.
+    """
+    sims = plan.simulations()
+    todo = [s for s in sims if s.key not in done]
+    kernels = {s.engine: s.kernel_seconds for s in sims if s.kernel_seconds > 0}
+    kernels = {k: v for k, v in kernels.items() if any(s.engine == k for s in todo)}
+    runs = sorted((s.predicted_seconds - s.kernel_seconds for s in todo), reverse=True)
+    theory_s = sum(s.predicted_seconds for s in plan.steps if not isinstance(s, SimStep))
+    load = sum(kernels.values())
+    loads = [load] * max(1, workers)
+    for t in runs:
+        loads[loads.index(min(loads))] += t
+    startup = plan.startup_seconds
+    return {
+        "workers": workers,
+        "total": startup + theory_s + load + sum(runs),
+        "critical_path": startup + theory_s + load + (runs[0] if runs else 0.0),
+        "wall": startup * (2 if workers > 1 else 1) + theory_s + max(loads),
+        "steps_to_run": len(todo),
+        "steps_done": len(sims) - len(todo),
+    }

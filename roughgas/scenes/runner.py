@@ -1,0 +1,200 @@
+"""Run a scene: plan it (once, here), execute its steps, and write results.json, a CSV per table
+and a figure (matplotlib, optional).
+
+Each step is executed by a function of the step alone (execute.execute), which returns its table
+rows; the runner merges them in plan order, so the tables do not depend on where or in which
+order the steps ran.  Theory steps run here (vectorised, milliseconds); simulation steps go to an
+executor (executors.py: this process, a process pool or Dask), and each one is stored in
+OUT/steps/ (store.py) the moment it finishes, whatever the executor: a rerun reuses them and runs
+only the missing or changed ones, and says why it reruns a stored step.  results.json holds no
+wall time, so a rerun of the same plan writes the same bytes; the timings go to OUT/timings.json.
+Every output is written atomically (atomic.py).
+"""
+
+import csv
+import io
+import json
+import sys
+import threading
+import time
+from concurrent.futures import wait
+from functools import partial
+from pathlib import Path
+
+from ..atomic import write_text
+from ..progress import bar as progress_bar
+from ..sim import SimStep
+from ..sim.threads import set_threads
+from . import cost as cost_mod
+from . import figures
+from . import plan as plan_mod
+from .execute import execute
+from .executors import SerialExecutor
+from .store import StepStore
+from .tables import Table
+
+
+class OutputError(ValueError):
+    """The output folder cannot be written."""
+
+
+class RunError(RuntimeError):
+    """Some simulation steps failed; the finished ones are stored in OUT/steps/."""
+
+
+def prepare_output(out_dir):
+    """Create out_dir and check that files can be written there (before anything runs)."""
+    out = Path(out_dir)
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+        write_text(out / ".write-check", "")
+        (out / ".write-check").unlink()
+    except OSError as exc:
+        raise OutputError(f"--out {out}: cannot write there ({exc.strerror or exc})") from None
+    return out
+
+
+def make_plan(scene, quick=False, cost=None):
+    """The one planning entry: plan.make, then the quick preset if asked for."""
+    if scene.sims and cost is None:
+        cost = cost_mod.load(engines=[s.engine for s in scene.sims])
+    pl = plan_mod.make(scene, cost=cost)
+    return plan_mod.quick(pl, cost=cost) if quick else pl
+
+
+def stored(plan, out_dir):
+    """Keys of the plan's simulation steps already stored (reusable) in out_dir."""
+    return StepStore(out_dir).done(plan.simulations()) if out_dir else set()
+
+
+def execute_job(step, threads=None):
+    """What a worker runs: one step with `threads` numba threads; {"tables", "seconds"}."""
+    if threads:
+        set_threads(threads)
+    t0 = time.perf_counter()
+    tables = execute(step)
+    return {"tables": tables, "seconds": time.perf_counter() - t0}
+
+
+class _Collector:
+    """Receives finished simulation steps (from any executor's thread) and stores each at once."""
+
+    def __init__(self, store, bar):
+        self.store, self.bar, self.lock = store, bar, threading.Lock()
+        self.results, self.failed = {}, []
+
+    def finish(self, i, step, fut):
+        if fut.cancelled():
+            return
+        exc = fut.exception()
+        with self.lock:
+            if exc is not None:
+                self.failed.append(f"{step.what}: {type(exc).__name__}: {exc}")
+            else:
+                self.results[i] = fut.result()
+                self.store.save(step, self.results[i])
+            self.bar.update(1)
+
+
+def _simulate(steps, store, executor, threads, fresh, bar, notes):
+    """Results of the simulation steps: stored ones reused (unless fresh), the rest submitted."""
+    col, futures = _Collector(store, bar), []
+    for i, step in steps:
+        found = None if fresh else store.lookup(step)
+        if found is not None and found.result is not None:
+            col.results[i] = {**found.result, "reused": True}
+            bar.update(1)
+            continue
+        if found is not None and found.reason:
+            notes.append(f"rerun {step.what}: {found.reason}")
+        fut = executor.submit(execute_job, step, threads)
+        fut.add_done_callback(partial(col.finish, i, step))  # runs at once if fut is done
+        futures.append(fut)
+    try:
+        wait(futures)
+    except KeyboardInterrupt:
+        for fut in futures:
+            fut.cancel()
+        raise
+    if col.failed:
+        raise RunError(
+            f"{len(col.failed)} of {len(steps)} simulation steps failed (finished steps are kept in"
+            f" {store.dir}):\n  " + "\n  ".join(col.failed)
+        )
+    return col.results
+
+
+def run(scene, out_dir, progress=None, plan=None, executor=None, threads=None, fresh=False, quick=False):
+    """Execute the plan of a scene (make_plan(scene, quick) unless given); returns the results.
+
+    executor: any concurrent.futures.Executor for the simulation steps (default: this process);
+    threads: numba threads per step; fresh: ignore the steps stored in OUT/steps/.
+    """
+    out = prepare_output(out_dir)
+    plan = make_plan(scene, quick) if plan is None else plan
+    store, t0, notes = StepStore(out), time.perf_counter(), []
+    sims = [(i, s) for i, s in enumerate(plan.steps) if isinstance(s, SimStep)]
+    bar = progress_bar(total=len(plan.steps), enabled=progress, unit="step", desc=scene.title[:30])
+    done = {}
+    for i, step in enumerate(plan.steps):
+        if not isinstance(step, SimStep):
+            done[i] = execute_job(step)
+            bar.update(1)
+    done.update(_simulate(sims, store, executor or SerialExecutor(), threads, fresh, bar, notes))
+    bar.close()
+    for n in notes:
+        sys.stderr.write(f"  {n}\n")
+    tables, timings = {}, []
+    for i, step in enumerate(plan.steps):
+        for name, rows in done[i]["tables"].items():
+            tables.setdefault(name, Table(name)).extend(rows)
+        timings.append(
+            {
+                "what": step.what,
+                "kind": step.kind,
+                "predicted_seconds": step.predicted_seconds,
+                "seconds": done[i]["seconds"],
+                "reused": done[i].get("reused", False),
+            }
+        )
+    return _write(scene, plan, out, tables, timings, t0, notes)
+
+
+def _csv_text(table):
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    w.writerow(table.columns)
+    w.writerows(table.rows)
+    return buf.getvalue()
+
+
+def _write(scene, plan, out, tables, timings, t0, notes):
+    pub = plan.public()
+    pub.pop("notes")  # machine-dependent; kept in timings.json
+    results = {
+        "scene": scene.title,
+        "note": scene.note,
+        "plan": pub,
+        "tables": {k: v.as_dict() for k, v in tables.items()},
+    }
+    write_text(out / "results.json", json.dumps(_deterministic(results), indent=1) + "\n")
+    for name, table in tables.items():
+        write_text(out / f"{name}.csv", _csv_text(table))
+    paths = figures.draw(scene, results, out) if figures.AVAILABLE else []
+    if not figures.AVAILABLE:
+        sys.stderr.write("  no figure: matplotlib is not installed; pip install 'roughgas[plot]'\n")
+    wall = time.perf_counter() - t0
+    write_text(
+        out / "timings.json",
+        json.dumps({"wall_s": wall, "steps": timings, "notes": notes + list(plan.notes)}, indent=1) + "\n",
+    )
+    return {**results, "timings": timings, "wall_s": wall, "figures": [str(p) for p in paths]}
+
+
+def _deterministic(results):
+    """results.json without what depends on the machine: predicted seconds."""
+    plan = dict(results["plan"])
+    plan["steps"] = [{k: v for k, v in s.items() if k != "predicted_seconds"} for s in plan["steps"]]
+    for k in ("predicted_seconds", "startup_seconds"):
+        plan.pop(k, None)
+    return {**results, "plan": plan}
