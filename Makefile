@@ -6,12 +6,12 @@ STAMP := $(VENV)/.installed
 export PYTHONHASHSEED := 0
 export PIP_DISABLE_PIP_VERSION_CHECK := 1
 
-.PHONY: regenerate emit compare check test lint format validate bench stability figures clean-venv
+.PHONY: regenerate emit compare check test lint format validate bench stability figures docs clean-venv
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
-	$(BIN)/python -m pip install --quiet -e ".[derive,dev,plot,fast,progress,distributed]"
+	$(BIN)/python -m pip install --quiet -e ".[derive,dev,plot,fast,progress,distributed,docs]"
 	touch $(STAMP)
 
 ## regenerate: re-derive, write generated/ and reports/comparison.{md,json}; the Monte Carlo
@@ -55,6 +55,11 @@ stability: $(STAMP)
 ## figures: every scene in scenes/ with the quick preset into figures/
 figures: $(STAMP)
 	for s in scenes/fig*.toml; do $(BIN)/python -m roughgas run $$s --quick --out figures/$$(basename $$s .toml) || exit 1; done
+
+## docs: the documentation site (Sphinx, MyST, numpydoc, pydata theme) into docs/_build/html;
+## warnings are errors, as in tests/test_docs.py
+docs: $(STAMP)
+	$(BIN)/python -m sphinx -W --keep-going -n -b html docs docs/_build/html
 
 ## bench: speed ratios (reports/bench.md) and what accuracy costs (reports/accuracy.md)
 bench: $(STAMP)
