@@ -8,9 +8,12 @@ omega_E = 16 (pi T/m)^(1/2) n a^2 g2(2a) = -2 nutilde, since nutilde = nu sqrt(T
 nu = -8 pi n a^2 g2(2a).
 """
 
+import ast
+import hashlib
 import os
 import pickle
 from functools import cache
+from pathlib import Path
 
 import sympy as sp
 
@@ -101,6 +104,28 @@ def _laurent_in_r(expr):
     return {p - k: sp.factor(c / den_r_free) for (p,), c in poly.terms()}
 
 
+def _sources(name="evolution"):
+    """The derivation/*.py modules `name` imports, itself included, transitively (relative imports)."""
+    here, seen, todo = Path(__file__).parent, set(), [name]
+    while todo:
+        mod = todo.pop()
+        if mod in seen or not (here / f"{mod}.py").is_file():
+            continue
+        seen.add(mod)
+        for node in ast.walk(ast.parse((here / f"{mod}.py").read_text())):
+            if isinstance(node, ast.ImportFrom) and node.level == 1:
+                todo += [node.module] if node.module else [a.name for a in node.names]
+    return [here / f"{m}.py" for m in sorted(seen)]
+
+
+def source_key():
+    """sha256 of the sources derive() runs and of the sympy version: what its pickle depends on."""
+    h = hashlib.sha256(sp.__version__.encode())
+    for path in _sources():
+        h.update(path.name.encode() + b"\0" + path.read_bytes())
+    return h.hexdigest()
+
+
 @cache
 def derive():
     """Derive the coefficients of eqs. (12) and (14) and test the printed forms.
@@ -108,17 +133,24 @@ def derive():
     Returns (coefficients, form) where coefficients maps A..B1 to rational functions of
     eta_n, eta_t, q, and form reports whether each printed structure holds exactly.  With
     $DERIVATION_CACHE set (the test session does), the result is shared between processes
-    through that file, so a session derives once.
+    through that file, so a session derives once; the file holds source_key() and is used only
+    while the sources still match it.
     """
-    path = os.environ.get("DERIVATION_CACHE")
+    path, key = os.environ.get("DERIVATION_CACHE"), source_key()
     if path and os.path.isfile(path):
-        with open(path, "rb") as fh:
-            return pickle.load(fh)
+        # unevaluated: plain unpickling rebuilds Mul(-4/3, a + b) as -4a/3 - 4b/3, not what was derived
+        with open(path, "rb") as fh, sp.evaluate(False):
+            try:
+                stored = pickle.load(fh)
+            except Exception:  # damaged or from another version: derive again
+                stored = None
+        if isinstance(stored, dict) and stored.get("key") == key:
+            return stored["result"]
     result = _derive()
     if path:
         tmp = f"{path}.{os.getpid()}.tmp"
         with open(tmp, "wb") as fh:
-            pickle.dump(result, fh)
+            pickle.dump({"key": key, "result": result}, fh)
         os.replace(tmp, path)
     return result
 

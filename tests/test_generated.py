@@ -1,6 +1,8 @@
-"""generated/ against the derivation (sympy), freshness, determinism, atomicity, sympy-free import,
-and the emitter's rules (declared symbols only, two-branch Piecewise, codegen rewriting)."""
+"""generated/ against the derivation (sympy), freshness (generated/ and reports/comparison.*),
+determinism, atomicity, sympy-free import, and the emitter's rules (declared symbols only,
+two-branch Piecewise, codegen rewriting)."""
 
+import json
 import subprocess
 import sys
 from pathlib import Path
@@ -16,6 +18,7 @@ from derivation import relations as rel
 from derivation.evolution import COEFFICIENT_NAMES, derive
 from derivation.model import ETA, eps_n, eps_t, eta_n, eta_t, q
 from roughgas import theory
+from verification import comparison_report
 
 ROOT = Path(__file__).resolve().parent.parent
 RTOL = 1e-12
@@ -128,6 +131,23 @@ def test_generated_is_fresh_and_deterministic(fresh_check):
     """A fresh rendering under PYTHONHASHSEED=12345 equals, byte for byte, the committed files that
     `make regenerate` wrote under PYTHONHASHSEED=0: fresh, and independent of the hash seed."""
     assert fresh_check.returncode == 0, fresh_check.stderr
+
+
+def test_comparison_report_is_fresh(tmp_path):
+    """reports/comparison.{md,json}, the rest of what `make regenerate` writes, equal a warm run
+    byte for byte: from the content-keyed cache (.cache/verification/) where these inputs were
+    compared before, else from rows recomputed here (~15 s) with the committed Monte Carlo
+    evidence, whose recomputation (~30 s more) is left to `make regenerate`.  That the evidence's
+    bytes do not depend on the machine is tests/test_bytes.py."""
+    committed = json.loads((ROOT / "reports" / "comparison.json").read_text())
+    try:
+        ev = comparison_report.evidence_of(committed)
+        rep = comparison_report.report(progress=lambda _: None, evidence=ev)
+    except KeyError as e:
+        pytest.fail(f"reports/comparison.json lacks {e}: stale, run `make regenerate`")
+    for path in rep.write(tmp_path):
+        want = (ROOT / "reports" / path.name).read_bytes()
+        assert path.read_bytes() == want, f"reports/{path.name} is stale: run `make regenerate`"
 
 
 def test_every_generated_file_is_emitted():

@@ -24,14 +24,46 @@ def key(paths=(), settings=None):
     return h.hexdigest()[:20]
 
 
+def path(name, paths, settings):
+    """The cache file of a result."""
+    return CACHE / f"{name}-{key(paths, settings)}.json"
+
+
+def lookup(name, paths, settings):
+    """The cached result for this content key, or None."""
+    p = path(name, paths, settings)
+    try:
+        return json.loads(p.read_text())
+    except (OSError, ValueError):  # absent, or damaged: compute again
+        return None
+
+
+def store(name, paths, settings, result):
+    write_text(path(name, paths, settings), json.dumps(result, default=str) + "\n")
+
+
 def cached(name, paths, settings, compute, full=False):
     """compute() unless a result for the same content key is cached; returns (result, hit)."""
-    path = CACHE / f"{name}-{key(paths, settings)}.json"
-    if path.is_file() and not full:
-        try:
-            return json.loads(path.read_text()), True
-        except ValueError:
-            pass  # damaged: compute again
+    result = None if full else lookup(name, paths, settings)
+    if result is not None:
+        return result, True
     result = compute()
-    write_text(path, json.dumps(result, default=str) + "\n")
+    store(name, paths, settings, result)
     return result, False
+
+
+def runtime():
+    """numpy's version and SIMD dispatch, as np.show_runtime() lists them: what the last digits of
+    its transcendental functions depend on (recorded with cached results, never in reports/)."""
+    import numpy as np
+    from numpy._core._multiarray_umath import __cpu_baseline__, __cpu_dispatch__, __cpu_features__
+
+    found = [f for f in __cpu_dispatch__ if __cpu_features__.get(f)]
+    return {
+        "numpy_version": np.__version__,
+        "simd_extensions": {
+            "baseline": list(__cpu_baseline__),
+            "found": found,
+            "not_found": [f for f in __cpu_dispatch__ if f not in found],
+        },
+    }

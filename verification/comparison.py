@@ -39,6 +39,7 @@ from . import montecarlo
 MC_POINT = {"Ttilde": 1.2, "Rtilde": 0.8}
 EXPANSION_POINT = {"eps_n": 0.8, "eps_t": 0.2, "q": 0.4}
 Z_PASS = 4.0
+SAMPLES = 2_000_000  # collision-weighted pairs of each Monte Carlo estimate of averages and expansions
 
 
 def _s(expr):
@@ -50,22 +51,33 @@ def _numeric_fn(expr):
     return lambda v, V, w, W: f(*v.T, *V.T, *w.T, *W.T) * np.ones(len(v))
 
 
-def _mc_verdict(mc, err, derived, printed):
-    zd, zp = (mc - derived) / err, (mc - printed) / err
+def z_score(mc, err, value):
+    """(mc - value)/err from the rounded Monte Carlo numbers (montecarlo.significant), to 2 decimals,
+    so that it and the verdicts drawn from it are as machine-independent as they are."""
+    return round((mc - value) / err, 2)
+
+
+def mc_check(estimate, derived, printed, point):
+    """The Monte Carlo check of a row: the rounded (mc, stderr), the two predictions at the point,
+    their z-scores and which of them lie within Z_PASS."""
+    mc, err = estimate
+    zd, zp = z_score(mc, err, derived), z_score(mc, err, printed)
     ok_d, ok_p = abs(zd) < Z_PASS, abs(zp) < Z_PASS
     supports = {(True, True): "both", (True, False): "derived", (False, True): "paper"}
     return {
         "mc": mc,
         "stderr": err,
+        "derived_value": derived,
+        "paper_value": printed,
         "z_derived": zd,
         "z_paper": zp,
         "supports": supports.get((ok_d, ok_p), "neither"),
+        **point,
     }
 
 
-def average_rows(seed=11, samples=2_000_000):
-    """One row per tabulated average, eqs. (43)-(85) and Sec. A.2, with a Monte Carlo check."""
-    derived = table()
+def average_mc(seed=11, samples=SAMPLES):
+    """Monte Carlo of every tabulated average at MC_POINT: {id: (mc, stderr)}, rounded."""
     obs = {name: _numeric_fn(OBSERVABLES[name]) for name, _ in TABLE.values()}
     weights = {kind: _numeric_fn(weight(kind)) for _, kind in TABLE.values()}
 
@@ -73,7 +85,14 @@ def average_rows(seed=11, samples=2_000_000):
         wts = {kind: f(*pair) for kind, f in weights.items()}
         return {rid: obs[name](*pair) * wts[kind] for rid, (name, kind) in TABLE.items()}
 
-    mc = montecarlo.estimate(batch, -1.0, MC_POINT["Ttilde"], MC_POINT["Rtilde"], seed, samples)
+    return montecarlo.estimate(batch, -1.0, MC_POINT["Ttilde"], MC_POINT["Rtilde"], seed, samples)
+
+
+def average_rows(seed=11, samples=SAMPLES, mc=None):
+    """One row per tabulated average, eqs. (43)-(85) and Sec. A.2, with a Monte Carlo check
+    (mc: the estimates of average_mc, computed if not given)."""
+    derived = table()
+    mc = average_mc(seed, samples) if mc is None else mc
     at = {nutilde: 1, Ttilde: MC_POINT["Ttilde"], Rtilde: MC_POINT["Rtilde"]}
     rows = []
     for rid, (name, kind) in TABLE.items():
@@ -87,8 +106,7 @@ def average_rows(seed=11, samples=2_000_000):
                     " Not carried: eq. (12)'s factor (1 - x/2) needs the derived value; the"
                     " printed one would give (1 - x)."
                 )
-        check = _mc_verdict(*mc[rid], float(d.subs(at)), float(p.subs(at)))
-        check.update(MC_POINT)
+        check = mc_check(mc[rid], float(d.subs(at)), float(p.subs(at)), MC_POINT)
         rows.append(
             {
                 "id": rid,
@@ -117,10 +135,9 @@ def _params(point):
     return {**eta_values(en, et, qq), a: 1, m: 1}
 
 
-def _expansion_rows(seed=12, samples=2_000_000):
-    """eqs. (39)-(42): direct average of (b12 - 1)Delta_A,B against the printed combination."""
+def expansion_mc(seed=12, samples=SAMPLES):
+    """Monte Carlo of <(b12 - 1)Delta_A,B> of eqs. (39)-(42) at EXPANSION_POINT: {id: (mc, stderr)}."""
     pt = EXPANSION_POINT
-    sub = {**_params(pt), nutilde: 1, Ttilde: 1, Rtilde: 1}
     weights = {kind: _numeric_fn(weight(kind)) for _, kind, _ in paper.EXPANSIONS.values()}
 
     def batch(*pair):
@@ -128,7 +145,14 @@ def _expansion_rows(seed=12, samples=2_000_000):
         wts = {kind: f(*pair) for kind, f in weights.items()}
         return {rid: wts[kind] * ch[obs] for rid, (obs, kind, _) in paper.EXPANSIONS.items()}
 
-    mc = montecarlo.estimate(batch, -1.0, 1.0, 1.0, seed, samples)
+    return montecarlo.estimate(batch, -1.0, 1.0, 1.0, seed, samples)
+
+
+def _expansion_rows(seed=12, samples=SAMPLES, mc=None):
+    """eqs. (39)-(42): direct average of (b12 - 1)Delta_A,B against the printed combination."""
+    pt = EXPANSION_POINT
+    sub = {**_params(pt), nutilde: 1, Ttilde: 1, Rtilde: 1}
+    mc = expansion_mc(seed, samples) if mc is None else mc
     rows = []
     for rid, (obs, kind, combo) in paper.EXPANSIONS.items():
         lhs = collision_average(gain(_delta_a if obs == "Delta_A" else _delta_b), kind)
@@ -148,8 +172,7 @@ def _expansion_rows(seed=12, samples=2_000_000):
                 if rid == "eq:42"
                 else ""
             )
-        check = _mc_verdict(*mc[rid], float(lhs.subs(sub)), float(rhs.subs(sub)))
-        check.update(pt)
+        check = mc_check(mc[rid], float(lhs.subs(sub)), float(rhs.subs(sub)), pt)
         rows.append(
             {
                 "id": rid,
@@ -234,10 +257,10 @@ def _eq38_generic():
     return sp.expand(_delta_a(post) - _delta_a(PRE))
 
 
-def intermediate_rows():
-    """Rows for eqs. (38)-(42), (86), (87)."""
+def intermediate_rows(mc=None):
+    """Rows for eqs. (38)-(42), (86), (87) (mc: the estimates of expansion_mc, computed if not given)."""
     identities = _identity_rows()
-    return identities[:1] + _expansion_rows() + identities[1:]
+    return identities[:1] + _expansion_rows(mc=mc) + identities[1:]
 
 
 def coefficient_rows():

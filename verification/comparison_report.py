@@ -2,21 +2,34 @@
 
 Rows come from comparison.py and relation_checks.py; the Monte Carlo rows here estimate the rates
 dT/dtau, dR/dtau, d<Delta>/dtau at b = 0 and their b-derivatives with the numpy collision rule.
+Every Monte Carlo number (evidence()) keeps only the digits its error supports, so the reports'
+bytes do not depend on the machine's SIMD paths (tests/test_bytes.py).
 """
 
+import copy
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 import sympy as sp
 
 from derivation import paper
-from derivation import relations as rel
-from derivation.evolution import COEFFICIENT_NAMES, derive, rates_in_x
+from derivation.evolution import COEFFICIENT_NAMES, rates_in_x
 from derivation.model import R, T, a, eta_values, m, x
 
-from . import montecarlo
-from .comparison import Z_PASS, average_rows, coefficient_rows, intermediate_rows
-from .relation_checks import relation_rows
+from . import cache, montecarlo
+from .comparison import (
+    SAMPLES,
+    Z_PASS,
+    average_mc,
+    average_rows,
+    coefficient_rows,
+    expansion_mc,
+    intermediate_rows,
+    mc_check,
+    z_score,
+)
+from .relation_checks import relation_rows, riccati_check
+from .tables import Report
 
 MC_POINTS = (  # (eps_n, eps_t, q, r): smooth-ish, rough, very rough with small q
     (0.9, 0.5, 0.4, 1.0),
@@ -24,6 +37,20 @@ MC_POINTS = (  # (eps_n, eps_t, q, r): smooth-ish, rough, very rough with small 
     (0.7, 0.0, 0.2, 2.0),
 )
 MC_SAMPLES = 4_000_000
+ROUNDING = (
+    "Monte Carlo numbers carry only the digits their error supports: σ to 2 significant digits, MC to"
+    " the place of σ's second digit; z-scores and verdicts are drawn from these rounded numbers."
+)
+# The dispatch numpy's transcendental functions ran on (cache.runtime()) is machine-dependent, so it
+# stays out of reports/ (whose bytes must not depend on the machine): it is stored with the cached
+# result in .cache/verification/comparison-<key>.json ("runtime") and printed by `make compare`.
+PROVENANCE = {
+    "monte_carlo": {
+        "rounding": ROUNDING,
+        "samples": {"averages": SAMPLES, "expansions": SAMPLES, "rates": MC_SAMPLES},
+    },
+    "numpy_dispatch": "not recorded here (machine-dependent): see .cache/verification/comparison-*.json",
+}
 # Which coefficients each rate tests.
 TESTS = {
     "dT/dtau": "A, B",
@@ -60,44 +87,53 @@ def _derived_rates(sub, r_, q_):
     return out
 
 
-def _run_point(point):
-    return point, montecarlo.rates(*point, seed=7, samples=MC_SAMPLES)
+def _run_point(point, samples=MC_SAMPLES):
+    return list(point), montecarlo.rates(*point, seed=7, samples=samples)
 
 
-def monte_carlo_rows(workers=2):
-    """MC rows at each point of MC_POINTS, with derived and printed predictions and a verdict."""
+def rate_mc(samples=MC_SAMPLES, workers=2):
+    """[(point, {quantity: (mc, stderr)})] at each point of MC_POINTS, rounded; workers=1 in process."""
+    if workers == 1:
+        return [_run_point(p, samples) for p in MC_POINTS]
     with ProcessPoolExecutor(max_workers=workers) as pool:
-        results = list(pool.map(_run_point, MC_POINTS))
+        return list(pool.map(_run_point, MC_POINTS, [samples] * len(MC_POINTS)))
+
+
+def rate_check(row, estimate):
+    """A rate row's Monte Carlo numbers, z-scores (from the rounded numbers) and verdict."""
+    val, err = estimate
+    z = {k: z_score(val, err, row[k]) for k in ("derived", "paper", "paper_unit_corrected")}
+    row.update(mc=val, stderr=err, z=z, supports=[k for k, zz in z.items() if abs(zz) < Z_PASS])
+    return row
+
+
+def monte_carlo_rows(workers=2, mc=None):
+    """MC rows at each point of MC_POINTS, with derived and printed predictions and a verdict
+    (mc: the estimates of rate_mc, computed if not given)."""
     rows = []
-    for (en, et, qq, rr), mc in results:
+    for (en, et, qq, rr), values in rate_mc(workers=workers) if mc is None else mc:
         sub = {**eta_values(en, et, qq), m: 1, a: 1, T: 1, R: rr}
         num = {k: float(v.subs(sub)) for k, v in paper.COEFFICIENTS.items()}
         printed = _printed_rates(num, rr, qq)
         corrected = _printed_rates({k: 4 * v / 3 for k, v in num.items()}, rr, qq)
         derived = _derived_rates(sub, rr, qq)
-        for quantity, (val, err) in mc.items():
-            z = {
-                k: (val - pred[quantity]) / err
-                for k, pred in (("derived", derived), ("paper", printed), ("paper_unit_corrected", corrected))
+        for quantity, estimate in values.items():
+            row = {
+                "quantity": quantity,
+                "eps_n": en,
+                "eps_t": et,
+                "q": qq,
+                "r": rr,
+                "mc": None,
+                "stderr": None,
+                "derived": derived[quantity],
+                "paper": printed[quantity],
+                "paper_unit_corrected": corrected[quantity],
+                "z": None,
+                "supports": None,
+                "tests": TESTS[quantity],
             }
-            ok = [k for k, zz in z.items() if abs(zz) < Z_PASS]
-            rows.append(
-                {
-                    "quantity": quantity,
-                    "eps_n": en,
-                    "eps_t": et,
-                    "q": qq,
-                    "r": rr,
-                    "mc": val,
-                    "stderr": err,
-                    "derived": derived[quantity],
-                    "paper": printed[quantity],
-                    "paper_unit_corrected": corrected[quantity],
-                    "z": z,
-                    "supports": ok,
-                    "tests": TESTS[quantity],
-                }
-            )
+            rows.append(rate_check(row, estimate))
     return rows
 
 
@@ -122,47 +158,62 @@ def _attach_mc(rows, mc):
         ]
 
 
-def _riccati_check(rows):
-    """Measured decay rate of eq. (97), integrated numerically, against 2/D (derived) and D/2."""
-    import numpy as np
-    from scipy.integrate import solve_ivp
+def evidence(scale=1.0, workers=2):
+    """Every Monte Carlo number of the comparison, rounded (montecarlo.significant), with `scale`
+    times the report's samples: {"averages": {id: (mc, stderr)}, "expansions": ..., "rates": ...}."""
+    n = int(SAMPLES * scale)
+    return {
+        "averages": average_mc(samples=n),
+        "expansions": expansion_mc(samples=n),
+        "rates": rate_mc(int(MC_SAMPLES * scale), workers),
+    }
 
-    point = (0.8, 0.8, 0.4)
-    coeffs, _ = derive()
-    sub = eta_values(*point)
-    c = {rel.COEFF_SYMBOLS[k]: float(v.subs(sub)) for k, v in coeffs.items()}
-    r_inf = float(rel.r_inf().subs(c))
-    a = {k: float(v.subs(c).subs(rel.r, r_inf)) for k, v in rel.riccati().items()}
-    sol = solve_ivp(
-        lambda t, y: -a["a0"] - a["a1"] * y - a["a2"] * y**2,
-        (0, 40),
-        [0.0],
-        rtol=1e-12,
-        atol=1e-15,
-        dense_output=True,
+
+def evidence_of(data):
+    """The Monte Carlo evidence a built comparison holds (what with_evidence replaces)."""
+    checks = {r["id"]: r["monte_carlo"] for r in data["rows"] if isinstance(r.get("monte_carlo"), dict)}
+    kinds = {r["id"]: r["kind"] for r in data["rows"]}
+    out = {"averages": {}, "expansions": {}, "rates": []}
+    for rid, c in checks.items():
+        out["averages" if kinds[rid] == "average" else "expansions"][rid] = (c["mc"], c["stderr"])
+    for r in data["monte_carlo"]:
+        point = [r["eps_n"], r["eps_t"], r["q"], r["r"]]
+        if not out["rates"] or out["rates"][-1][0] != point:
+            out["rates"].append((point, {}))
+        out["rates"][-1][1][r["quantity"]] = (r["mc"], r["stderr"])
+    return out
+
+
+def with_evidence(data, ev):
+    """A built comparison with other Monte Carlo numbers: the verdicts redrawn from the stored
+    predictions, without sympy (tests/test_bytes.py renders it)."""
+    data = copy.deepcopy({k: data[k] for k in ("rows", "monte_carlo")})
+    mc = {**ev["averages"], **ev["expansions"]}
+    for row in data["rows"]:
+        c = row.get("monte_carlo")
+        if isinstance(c, dict):
+            point = {k: c[k] for k in ("Ttilde", "Rtilde", "eps_n", "eps_t", "q") if k in c}
+            row["monte_carlo"] = mc_check(mc[row["id"]], c["derived_value"], c["paper_value"], point)
+    values = [(tuple(p), q, e) for p, by_quantity in ev["rates"] for q, e in by_quantity.items()]
+    for row, (point, quantity, estimate) in zip(data["monte_carlo"], values, strict=True):
+        assert (row["eps_n"], row["eps_t"], row["q"], row["r"], row["quantity"]) == (*point, quantity)
+        rate_check(row, estimate)
+    _attach_mc(data["rows"], data["monte_carlo"])
+    return data
+
+
+def build(ev=None):
+    """All rows and Monte Carlo rows; ev: the Monte Carlo evidence, computed if not given."""
+    ev = evidence() if ev is None else ev
+    rows = (
+        average_rows(mc=ev["averages"])
+        + intermediate_rows(mc=ev["expansions"])
+        + coefficient_rows()
+        + relation_rows()
     )
-    x_inf = sol.sol(40.0)[0]
-    d1, d2 = (abs(sol.sol(t)[0] - x_inf) for t in (4.0, 8.0))
-    rate = float(np.log(d1 / d2) / 4.0)
-    D = float(np.sqrt(a["a1"] ** 2 - 4 * a["a0"] * a["a2"]))
-    for row in rows:
-        if row["id"] == "eq:rel_time":
-            row["numeric_check"] = {
-                "eps_n": point[0],
-                "eps_t": point[1],
-                "q": point[2],
-                "measured_decay_rate": rate,
-                "2/tau_rel_derived": D,
-                "2/tau_rel_printed": 4 / D,
-            }
-
-
-def build():
-    """All rows and Monte Carlo rows."""
-    rows = average_rows() + intermediate_rows() + coefficient_rows() + relation_rows()
-    mc = monte_carlo_rows()
+    mc = monte_carlo_rows(mc=ev["rates"])
     _attach_mc(rows, mc)
-    _riccati_check(rows)
+    riccati_check(rows)
     return {"rows": rows, "monte_carlo": mc}
 
 
@@ -179,8 +230,8 @@ def _numeric(r):
         return f"MC: {ok}/{len(chk)} rates support derived (see Monte Carlo table)"
     if chk:
         return (
-            f"MC {chk['mc']:.5g} ± {chk['stderr']:.2g}; z(derived) = {chk['z_derived']:.1f},"
-            f" z(paper) = {chk['z_paper']:.1f} → {chk['supports']}"
+            f"MC {montecarlo.text(chk['mc'], chk['stderr'])}; z(derived) = {chk['z_derived']:.2f},"
+            f" z(paper) = {chk['z_paper']:.2f} → {chk['supports']}"
         )
     c = r.get("numeric_check")
     if r["id"] == "eq:rel_time":
@@ -211,9 +262,8 @@ SECTIONS = (
 )
 
 
-def _report(data):
-    from .tables import Report
-
+def render(data):
+    """The Report of a built comparison (rows and Monte Carlo rows; a cached result's runtime aside)."""
     rows, mc = data["rows"], data["monte_carlo"]
     bad = [r for r in rows if not r["match"]]
     rep = Report(
@@ -223,7 +273,7 @@ def _report(data):
             "Generated by `make regenerate` (`python -m verification comparison`). Do not edit.\n\n"
             f"{len(rows)} rows, {len(rows) - len(bad)} agree, {len(bad)} differ."
         ),
-        data=data,
+        data={"rows": rows, "monte_carlo": mc, "provenance": PROVENANCE},
     )
     lines = ["## Where the printed paper differs", ""]
     for r in bad:
@@ -261,8 +311,7 @@ def _report(data):
             ("eps_t", "ε_t", "g"),
             ("q", "q", "g"),
             ("r", "r", "g"),
-            ("mc", "MC", ".6g"),
-            ("stderr", "±σ", ".2g"),
+            ("mc", "MC ± σ", ""),
             ("derived", "derived", ".6g"),
             ("paper", "paper", ".6g"),
             ("paper_unit_corrected", "paper ×4/3", ".6g"),
@@ -271,13 +320,13 @@ def _report(data):
         ],
         note=(
             f"{MC_SAMPLES:.0e} collision-weighted pairs per point, numpy collision rule, units m = a = T = 1,"
-            " R = r. 'paper ×4/3' uses the printed coefficients in the stated unit τ = ω_E t."
+            " R = r. 'paper ×4/3' uses the printed coefficients in the stated unit τ = ω_E t. " + ROUNDING
         ),
     )
     for r in mc:
-        t.add(
-            **{k: r[k] for k, *_ in t.columns if k != "supports"}, supports=", ".join(r["supports"]) or "none"
-        )
+        cells = {k: r[k] for k, *_ in t.columns}
+        cells.update(mc=montecarlo.text(r["mc"], r["stderr"]), supports=", ".join(r["supports"]) or "none")
+        t.add(**cells)
     rep.check(
         "every Monte Carlo rate supports the derived value", all("derived" in r["supports"] for r in mc)
     )
@@ -305,12 +354,33 @@ def _inputs():
     return [*gen, *der, *code, Path(roughgas.collision.__file__), Path(roughgas.parameters.__file__)]
 
 
-def report(progress=print, full=False):
-    """reports/comparison.{md,json}; the rows and Monte Carlo evidence are cached by content."""
-    from .cache import cached
+def _settings():
+    return {"mc_points": MC_POINTS, "mc_samples": MC_SAMPLES}
 
-    data, hit = cached(
-        "comparison", _inputs(), {"mc_points": MC_POINTS, "mc_samples": MC_SAMPLES}, build, full
+
+def _dispatch(runtime):
+    if not runtime:
+        return "Monte Carlo taken from the given evidence"
+    simd = runtime["simd_extensions"]
+    return (
+        f"Monte Carlo computed with numpy {runtime['numpy_version']}, SIMD baseline"
+        f" {' '.join(simd['baseline'])}, dispatched {' '.join(simd['found']) or 'none'}"
     )
-    progress("  comparison: " + ("unchanged inputs, cached results" if hit else "computed"))
-    return _report(data)
+
+
+def report(progress=print, full=False, evidence=None):
+    """reports/comparison.{md,json}; the rows and Monte Carlo evidence are cached by content.
+
+    Where nothing is cached, evidence (as evidence_of gives it) replaces the Monte Carlo run and the
+    result is not cached: tests/test_generated.py checks the committed report that way.
+    """
+    inputs, settings = _inputs(), _settings()
+    data = None if full else cache.lookup("comparison", inputs, settings)
+    how = "unchanged inputs, cached results"
+    if data is None and evidence is not None:
+        data, how = build(evidence), "computed from the given Monte Carlo evidence"
+    elif data is None:
+        data, how = {**build(), "runtime": cache.runtime()}, "computed"
+        cache.store("comparison", inputs, settings, data)
+    progress(f"  comparison: {how}; {_dispatch(data.get('runtime'))}")
+    return render(data)

@@ -5,6 +5,9 @@ nu sqrt2 E[v_z Theta(-v_z) G] = -nutilde E[G | v_z ~ -Rayleigh(sqrt(Ttilde))] (e
 come out in units of nutilde, and rates dF/dtau = (1/2) E_Rayleigh[(b12 - 1) F (1 + b W)] because
 omega_E = -2 nutilde (eq. 32).  The collision rule is the numpy one of roughgas.collision, written
 independently of the sympy model.
+
+Every estimate is reported with only the digits its statistical error supports (`significant`),
+so the written reports do not depend on last-ulp differences of numpy's SIMD paths (log1p here).
 """
 
 import numpy as np
@@ -72,10 +75,44 @@ def changes(v, V, w, W, eps_n, eps_t, q):
     return {k: after[k] - before[k] for k in before}
 
 
+def _exponent(value):
+    """The decimal exponent of a positive float, from Python's own formatting (no libm)."""
+    return int(f"{value:e}".split("e")[1])
+
+
+def significant(mean, err):
+    """(mean, err) as floats with the digits err supports: err to 2 significant digits, mean to
+    the decimal place of err's second digit (a quantum between err/100 and err/10).
+
+    One-ulp changes of the samples move a mean by ~1e-15 of the samples' size and err by ~1e-12 of
+    itself; a rounded value changes only if it lies that close to a rounding boundary, and the
+    quanta here are >= 1e-6 of the samples' size (err/100 at 2e6 samples) and 1e-2 of err: a
+    chance of ~1e-9 per number, ~1e-7 for the ~140 numbers of reports/comparison.*.
+    """
+    mean, err = float(mean), float(err)
+    if not (np.isfinite(err) and err > 0 and np.isfinite(mean)):
+        return mean, err
+    err = float(f"{err:.2g}")
+    return round(mean, 1 - _exponent(err)), err
+
+
+def text(mean, err):
+    """'mean ± err' with exactly the digits of `significant`."""
+    places = 1 - _exponent(err) if err > 0 else 6
+    return f"{mean:.{max(places, 0)}f} ± {err:#.2g}"
+
+
+def _summary(keys, rows, chunks):
+    """{key: significant(mean, stderr)} over the chunk means (rows: chunks x keys)."""
+    rows = np.asarray(rows)
+    mean, err = rows.mean(axis=0), rows.std(axis=0, ddof=1) / np.sqrt(chunks)
+    return {k: significant(m_, e_) for k, m_, e_ in zip(keys, mean, err)}
+
+
 def estimate(batch, factor, Tt=1.0, Rt=1.0, seed=1, samples=2_000_000, chunks=20):
     """factor * E_Rayleigh[f] for every f of batch(v, V, w, W) -> {key: values}.
 
-    Standard errors come from the spread of the chunk means.
+    Standard errors come from the spread of the chunk means; both are rounded by `significant`.
     """
     rng = np.random.default_rng(seed)
     keys, rows = None, []
@@ -83,9 +120,7 @@ def estimate(batch, factor, Tt=1.0, Rt=1.0, seed=1, samples=2_000_000, chunks=20
         values = batch(*sample_pairs(rng, samples // chunks, Tt, Rt))
         keys = keys or list(values)
         rows.append([factor * np.mean(values[k]) for k in keys])
-    rows = np.asarray(rows)
-    mean, err = rows.mean(axis=0), rows.std(axis=0, ddof=1) / np.sqrt(chunks)
-    return {k: (float(m_), float(e_)) for k, m_, e_ in zip(keys, mean, err)}
+    return _summary(keys, rows, chunks)
 
 
 RATE_QUANTITIES = ("dT/dtau", "dR/dtau", "dDelta/dtau")
@@ -94,7 +129,7 @@ RATE_QUANTITIES = ("dT/dtau", "dR/dtau", "dDelta/dtau")
 def rates(eps_n, eps_t, q, r, seed=1, samples=4_000_000, chunks=40):
     """MC of dT/dtau, dR/dtau, d<Delta>/dtau at b = 0, and of their b-derivatives ('d/db ...').
 
-    Units m = a = 1, T = 1, R = r, so Ttilde = 1 and Rtilde = r/q.
+    Units m = a = 1, T = 1, R = r, so Ttilde = 1 and Rtilde = r/q.  Rounded by `significant`.
     """
     rng = np.random.default_rng(seed)
     rows = []
@@ -106,7 +141,5 @@ def rates(eps_n, eps_t, q, r, seed=1, samples=4_000_000, chunks=40):
             [0.5 * np.mean(ch[k]) for k in ("T", "R", "Delta")]
             + [0.5 * np.mean(wt * ch[k]) for k in ("T", "R", "Delta")]
         )
-    rows = np.asarray(rows)
-    mean, err = rows.mean(axis=0), rows.std(axis=0, ddof=1) / np.sqrt(chunks)
     keys = list(RATE_QUANTITIES) + [f"d/db {k}" for k in RATE_QUANTITIES]
-    return {k: (float(m_), float(e_)) for k, m_, e_ in zip(keys, mean, err)}
+    return _summary(keys, rows, chunks)

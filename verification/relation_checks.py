@@ -1,12 +1,14 @@
 """Derived against printed: the relations (11), (31), (12), (14), (88), (92)-(98), (20), (rel_time)
-and the claims in the caption of Fig. 1."""
+and the claims in the caption of Fig. 1; riccati_check integrates eq. (97) for the decay rate."""
 
+import numpy as np
 import sympy as sp
+from scipy.integrate import solve_ivp
 
 from derivation import paper
 from derivation import relations as rel
 from derivation.evolution import cos2_of_b, delta_of_b, derive
-from derivation.model import Rtilde, Ttilde, b, eps_t, eta_n, eta_t, q
+from derivation.model import Rtilde, Ttilde, b, eps_t, eta_n, eta_t, eta_values, q
 
 Bp = sp.Symbol("B", positive=True)
 _ON_ROOT = {rel.A: rel.C + Bp * (rel.r - 1 / rel.r)}  # r = r_inf^(0): B r^2 - (A - C) r - B = 0
@@ -251,3 +253,35 @@ def _claim_row(coeffs):
         f" not (printed formulas: non-vanishing {printed_nonzero}). Likely typo A0 -> A1.",
         "cause": "typo",
     }
+
+
+def riccati_check(rows):
+    """Measured decay rate of eq. (97), integrated numerically, against 2/D (derived) and D/2."""
+    point = (0.8, 0.8, 0.4)
+    coeffs, _ = derive()
+    sub = eta_values(*point)
+    c = {rel.COEFF_SYMBOLS[k]: float(v.subs(sub)) for k, v in coeffs.items()}
+    r_inf = float(rel.r_inf().subs(c))
+    a = {k: float(v.subs(c).subs(rel.r, r_inf)) for k, v in rel.riccati().items()}
+    sol = solve_ivp(
+        lambda t, y: -a["a0"] - a["a1"] * y - a["a2"] * y**2,
+        (0, 40),
+        [0.0],
+        rtol=1e-12,
+        atol=1e-15,
+        dense_output=True,
+    )
+    x_inf = sol.sol(40.0)[0]
+    d1, d2 = (abs(sol.sol(t)[0] - x_inf) for t in (4.0, 8.0))
+    rate = float(f"{np.log(d1 / d2) / 4.0:.6g}")  # 6 digits: the last ones differ between machines
+    D = float(np.sqrt(a["a1"] ** 2 - 4 * a["a0"] * a["a2"]))
+    for row in rows:
+        if row["id"] == "eq:rel_time":
+            row["numeric_check"] = {
+                "eps_n": point[0],
+                "eps_t": point[1],
+                "q": point[2],
+                "measured_decay_rate": rate,
+                "2/tau_rel_derived": D,
+                "2/tau_rel_printed": 4 / D,
+            }
