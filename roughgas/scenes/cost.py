@@ -139,8 +139,10 @@ def machine_key(name, threads=None):
 
 
 def _timed(code):
+    """Wall seconds of a fresh process running `code`, seeing the modules this one sees."""
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join(p for p in sys.path if p)}
     t0 = time.perf_counter()
-    subprocess.run([sys.executable, "-c", code], check=True, capture_output=True)
+    subprocess.run([sys.executable, "-c", code], check=True, capture_output=True, env=env)
     return time.perf_counter() - t0
 
 
