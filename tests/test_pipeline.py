@@ -11,7 +11,7 @@ from pathlib import Path
 
 import pytest
 
-from roughgas.scenes import cli, cost, plan, runner, scene
+from roughgas.scenes import cli, cost, execute, plan, runner, scene, tables
 from roughgas.sim import registry
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -65,8 +65,13 @@ def test_the_toy_section_is_read_from_toml_by_the_cli(tmp_path):
         '[gas]\neps_n = 0.9\neps_t = 0.5\nq = 0.4\n[observe]\nsteady = ["cos2"]\n[toy]\ntau = 3\n'
     )
     env = {**os.environ, "ROUGHGAS_ENGINES": "toy.engine", "PYTHONPATH": str(ROOT / "tests")}
-    out = subprocess.run([sys.executable, "-m", "roughgas", "plan", str(path), "--json"], cwd=ROOT,
-                         env=env, capture_output=True, text=True)  # fmt: skip
+    out = subprocess.run(
+        [sys.executable, "-m", "roughgas", "plan", str(path), "--json"],
+        cwd=ROOT,
+        env=env,
+        capture_output=True,
+        text=True,
+    )
     assert out.returncode == 0, out.stderr
     kinds = [s["kind"] for s in json.loads(out.stdout)["steps"]]
     assert kinds == ["theory", "toy"]
@@ -75,8 +80,12 @@ def test_the_toy_section_is_read_from_toml_by_the_cli(tmp_path):
 def test_quick_caps_and_prices_each_simulator_by_its_own_model(fixed_cost):
     """The MD step is capped at the MD's quick size and priced with the MD model (it used to be
     taken for a DSMC step: N = 2e5 at 66.7 s became N = 1e5 at 0.17 s)."""
-    data = {"gas": {"eps_n": 0.9, "eps_t": 0.0, "q": 0.4}, "observe": {"steady": ["cos2"]},
-            "dsmc": {"particles": 400_000, "tau": 50}, "md": {"particles": 200_000, "tau": 50}}  # fmt: skip
+    data = {
+        "gas": {"eps_n": 0.9, "eps_t": 0.0, "q": 0.4},
+        "observe": {"steady": ["cos2"]},
+        "dsmc": {"particles": 400_000, "tau": 50},
+        "md": {"particles": 200_000, "tau": 50},
+    }
     full = plan.make(scene.parse(data), cost=fixed_cost)
     fast = plan.quick(full, cost=fixed_cost)
     for s in fast.simulations():
@@ -89,8 +98,12 @@ def test_quick_caps_and_prices_each_simulator_by_its_own_model(fixed_cost):
 
 
 def test_the_chosen_n_window_and_discard_are_per_step(fixed_cost):
-    data = {"gas": {"eps_n": 0.9, "eps_t": [-0.5, 0.0, 0.5], "q": 0.4}, "observe": {"steady": ["cos2"]},
-            "dsmc": {}, "accuracy": {"cos2_stderr": 1e-4}}  # fmt: skip
+    data = {
+        "gas": {"eps_n": 0.9, "eps_t": [-0.5, 0.0, 0.5], "q": 0.4},
+        "observe": {"steady": ["cos2"]},
+        "dsmc": {},
+        "accuracy": {"cos2_stderr": 1e-4},
+    }
     pl = plan.make(scene.parse(data), cost=fixed_cost)
     rows = [s for s in pl.public()["steps"] if s["kind"] == "dsmc"]
     assert len({r["particles"] for r in rows}) == 3  # each point its own N
@@ -101,15 +114,22 @@ def test_the_chosen_n_window_and_discard_are_per_step(fixed_cost):
 
 @pytest.mark.parametrize("target", ["cos2_stderr", "r_stderr"])
 def test_a_target_on_a_quantity_not_observed_is_refused_at_validation(target):
-    data = {"gas": {"eps_n": 0.9, "eps_t": 0.0, "q": 0.4}, "observe": {"series": {"tau": [1, 2]}},
-            "dsmc": {}, "accuracy": {target: 1e-3}}  # fmt: skip
+    data = {
+        "gas": {"eps_n": 0.9, "eps_t": 0.0, "q": 0.4},
+        "observe": {"series": {"tau": [1, 2]}},
+        "dsmc": {},
+        "accuracy": {target: 1e-3},
+    }
     with pytest.raises(scene.SceneError, match=rf"accuracy\.{target}.*observe\.steady"):
         scene.parse(data)
 
 
 def test_a_stored_step_of_another_schema_is_rerun_and_says_why(monkeypatch, tmp_path, capsys):
-    data = {"gas": {"eps_n": 0.9, "eps_t": 0.5, "q": 0.4}, "observe": {"steady": ["r"]},
-            "dsmc": {"particles": 2001, "tau": 12, "discard": 2}}  # fmt: skip
+    data = {
+        "gas": {"eps_n": 0.9, "eps_t": 0.5, "q": 0.4},
+        "observe": {"steady": ["r"]},
+        "dsmc": {"particles": 2001, "tau": 12, "discard": 2},
+    }
     sc = scene.parse(data)
     runner.run(sc, tmp_path, progress=False)
     step_type = registry.get("dsmc").step_type
@@ -128,8 +148,9 @@ def test_step_keys_name_the_step_not_its_fields(fixed_cost):
 
 
 def _cli(*args, **kw):
-    return subprocess.run([sys.executable, "-m", "roughgas", *args], cwd=ROOT, capture_output=True,
-                          text=True, **kw)  # fmt: skip
+    return subprocess.run(
+        [sys.executable, "-m", "roughgas", *args], cwd=ROOT, capture_output=True, text=True, **kw
+    )
 
 
 @pytest.mark.parametrize("option", ["--workers", "--threads"])
@@ -167,8 +188,16 @@ def test_planning_happens_once_in_the_runner(monkeypatch, tmp_path):
     calls = []
     real = plan.make
     monkeypatch.setattr(plan, "make", lambda *a, **k: calls.append(1) or real(*a, **k))
-    args = cli.argparse.Namespace(command="run", scene=str(ROOT / "scenes/fig06-tau_rel.toml"), quick=False,
-                                  workers=None, dask=None, threads=None, out=str(tmp_path), fresh=False)  # fmt: skip
+    args = cli.argparse.Namespace(
+        command="run",
+        scene=str(ROOT / "scenes/fig06-tau_rel.toml"),
+        quick=False,
+        workers=None,
+        dask=None,
+        threads=None,
+        out=str(tmp_path),
+        fresh=False,
+    )
     assert cli.run(args) == 0 and len(calls) == 1
 
 
@@ -186,3 +215,13 @@ def test_the_cost_model_rescales_when_the_machine_changed(fixed_cost):
     (slow,) = plan.make(scene.parse(data), cost=slow_model).simulations()
     assert slow.predicted_seconds == pytest.approx(1.5 * same.predicted_seconds)
     assert any("1.50x" in n for n in slow_model.notes) and not cost._with_notes(replace(cal, now=0.021)).notes
+
+
+def test_the_planner_can_choose_a_theory_route_per_point(tmp_path):
+    """route_steps: each method answers only its own points, still one vectorised call each."""
+    a, b = (0.9, -0.5, 0.4), (0.9, 0.9, 0.4)
+    steps = plan.route_steps({"linear": [a], "sonine3": [b], "exact": []})
+    assert [(s.method, s.points) for s in steps] == [("linear", (a,)), ("sonine3", (b,))]
+    cols = tables.schema("steady")
+    rows = [dict(zip(cols, r)) for s in steps for r in execute.execute(s)["steady"]]
+    assert [(r["eps_t"], r["method"]) for r in rows] == [(-0.5, "linear"), (0.9, "sonine3")]

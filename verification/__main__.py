@@ -12,6 +12,7 @@ REPORTS = {
     "verification": "verification.theory_vs_dsmc",
     "sonine": "verification.sonine_evidence",
     "accuracy": "verification.accuracy",
+    "cost-pairs": "verification.cost_pairs",
 }
 
 

@@ -12,7 +12,6 @@ CALIBRATION_RUNS timed on the machine (the fastest of `repeats`, so a passing lo
 import math
 import time
 from dataclasses import dataclass
-from pathlib import Path
 from typing import ClassVar
 
 import numpy as np
@@ -115,23 +114,13 @@ class DSMCEngine(Engine):
     def seconds(self, params, step):
         return float(np.array([params[k] for k in TERMS]) @ _terms(step.particles, step.tau, step.step))
 
-    def sources(self):
-        return sorted(Path(__file__).parent.glob("*.py"))
-
     def execute(self, step):
         res = simulate(
             *step.point,
-            particles=step.particles,
-            tau=step.tau,
-            discard=step.discard,
-            seed=step.random_seed,
-            r0=step.r0,
-            omega_zero=step.omega_zero,
+            **step.run_args(),
             observe=step.observe or ("r",),
             series=bool(step.series),
             histogram=step.histogram,
-            step=step.step,
-            progress=False,
         )
         out = {}
         if step.observe:

@@ -7,7 +7,8 @@ Modules: arrays (aligned allocation), state (arrays and their layout), scheduler
 calendar), cells (cell lists), dynamics (free streaming, contact times, the collision rule at
 contact, rescaling), events (event types and the loop), initial (box, start lattice, melt,
 memory), observables (what is measured), sampling and plugins (each observable a plugin, in the
-manner of DynamO's output plugins), checks, result, driver.  Without numba the package still imports, and simulate() raises a ValueError saying so.
+manner of DynamO's output plugins), checks, result, driver.  Without numba the package still
+imports (checks and result need none), and simulate() raises a ValueError saying so.
 """
 
 from .checks import MDSelfCheckError
@@ -25,7 +26,7 @@ if HAVE_NUMBA:
 else:
     from ..sim import OBSERVABLES as _SHARED
 
-    OBSERVABLES = _SHARED + ("pressure", "g_contact", "density", "vortex", "chaos")
+    OBSERVABLES = _SHARED + ("pressure", "g_contact", "density", "vortex", "chaos")  # = plugins.REGISTRY
 
     def simulate(*args, **kwargs):
         """Unavailable: the MD runs its event loop in numba."""

@@ -14,12 +14,13 @@
 import math
 
 from ..sim import SelfCheckError
-from .state import EVENT_CAP, NO_EVENTS, TIME_REVERSED
 
 OVERLAP_TOL = 1e-10  # in units of a
 TC_MAX = 0.01  # largest fraction of TC (elastic) collisions
 ENERGY_TOL = 1e-10  # relative energy drift of a conservative run
 MOMENTUM_TOL = 1e-9  # |P| / sqrt(N T)
+
+OK, EVENT_CAP, NO_EVENTS, TIME_REVERSED = range(4)  # status codes of events.run
 
 
 class MDSelfCheckError(SelfCheckError):

@@ -7,7 +7,6 @@ a scale measured on this machine by one run of about a second.
 
 import time
 from dataclasses import dataclass
-from pathlib import Path
 from typing import ClassVar
 
 from .. import sim
@@ -110,23 +109,13 @@ class MDEngine(Engine):
     def seconds(self, params, step):
         return params["scale"] * _run_seconds(step.particles, step.packing, step.tau, step.step)
 
-    def sources(self):
-        return sorted(Path(__file__).parent.glob("*.py"))
-
     def execute(self, step):
         res = simulate(
             *step.point,
-            particles=step.particles,
+            **step.run_args(),
             packing=step.packing,
-            tau=step.tau,
-            discard=step.discard,
-            seed=step.random_seed,
-            r0=step.r0,
-            omega_zero=step.omega_zero,
             observe=(*(step.observe or ("r",)), *step.spatial),
             series=bool(step.series),
-            step=step.step,
-            progress=False,
         )
         spatial, chaos = res.spatial or {}, res.chaos or {}
         row = steady_row(step, res)

@@ -24,12 +24,12 @@ from numba.extending import intrinsic
 
 from . import scheduler
 from .cells import crossing, index, link, unlink, wrap
+from .checks import EVENT_CAP, NO_EVENTS, OK, TIME_REVERSED
 from .dynamics import collide, pair_time, stream
 from .state import (
     A_NOW,
     E_COLL,
     E_CROSS,
-    EVENT_CAP,
     I_KEEP,
     I_NC,
     I_SPIN,
@@ -38,8 +38,6 @@ from .state import (
     K_CX,
     K_PARTNER,
     K_PCOUNT,
-    NO_EVENTS,
-    OK,
     P_BOX,
     P_ELL,
     P_SIG2,
@@ -49,7 +47,6 @@ from .state import (
     T_INT_COLL,
     T_INVALID,
     T_TC,
-    TIME_REVERSED,
     VX,
     X,
 )

@@ -15,7 +15,7 @@ import numpy as np
 from numba import njit
 
 from ..sim.memory import BASE_BYTES, available_bytes
-from . import cells, events, scheduler, state
+from . import cells, checks, events, scheduler, state
 from .dynamics import rebase
 from .observables import g_carnahan_starling
 from .state import A_NOW, A_SQT, A_TCHANGE, A_V2, I_SPIN, P_ETA_N, P_ETA_T, P_TC, SIGMA, T_LAST, TALLY
@@ -185,8 +185,8 @@ def melt(s, v, collisions_per_particle, cap_per_collision):
     set_velocities(s, v, s.w)
     n = len(v)
     target = int(round(collisions_per_particle * n / 2.0))
-    status, done = state.OK, 0
-    while status == state.OK and done < target:
+    status, done = checks.OK, 0
+    while status == checks.OK and done < target:
         step = min(done + n // 2 + 1, target)
         status = events.run(s, step, int(cap_per_collision * (step - done)) + 10**5)
         done = int(s.tally[state.T_COLL])

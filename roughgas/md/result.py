@@ -45,5 +45,6 @@ class MDResult(SimResult):
     omega_E: float | None = None  # 16 sqrt(pi T0/m) n a^2 g_contact at the initial temperature
     pressure: float | None = None  # p/(n T) from the collisional virial (observe 'pressure')
     pressure_err: float | None = None
-    spatial: dict | None = None  # g_contact_all (all pairs), density_ratio, vortex_ratio, longitudinal_ratio, bulk
+    # g_contact_all (all pairs), density_ratio, vortex_ratio, longitudinal_ratio, bulk (+ _err)
+    spatial: dict | None = None
     chaos: dict | None = None  # chaos_gn (1 under molecular chaos), chaos_v12 (0 under it) (+ _err)

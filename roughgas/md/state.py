@@ -57,7 +57,6 @@ ACC = 11
 T_EVENTS, T_COLL, T_CROSS, T_INVALID, T_TC, T_INT_COLL = range(6)
 TALLY = 6  # T_INT_COLL: collisions in the current interval
 
-OK, EVENT_CAP, NO_EVENTS, TIME_REVERSED = range(4)  # status codes of events.run
 
 State = namedtuple("State", "p w ev ints tk ti toff head nxt prv prm iprm acc tally")
 

@@ -43,14 +43,25 @@ class PlanError(ValueError):
     """The scene's accuracy target cannot be met (within max_seconds, memory, or at all)."""
 
 
+def route_steps(routes, coefficients=("derived",)):
+    """Steady-state steps of theory routes chosen per point: routes maps a method to the points it
+    answers; each (method, coefficients) is one vectorised call over its own points."""
+    steps = []
+    for m, points in routes.items():
+        points = tuple(points)
+        if not points:
+            continue
+        for c in coefficients if not m.startswith("sonine") else ("derived",):
+            steps.append(SteadyStep(m, c, points, THEORY_OVERHEAD + THEORY_PER_POINT[m] * len(points)))
+    return steps
+
+
 def _theory_steps(scene):
     pts, obs, th = tuple(scene.grid.points()), scene.observe, scene.theory
     n = len(pts)
     steps = []
     if obs.steady:
-        for m in th.methods:
-            for c in th.coefficients if not m.startswith("sonine") else ("derived",):
-                steps.append(SteadyStep(m, c, pts, THEORY_OVERHEAD + THEORY_PER_POINT[m] * n))
+        steps += route_steps({m: pts for m in th.methods}, th.coefficients)
     if obs.coefficients:
         steps += [CoefficientsStep(c, pts, THEORY_OVERHEAD + 1e-7 * n) for c in th.coefficients]
     if obs.relaxation:

@@ -13,8 +13,10 @@ An engine declares
 """
 
 import hashlib
+import inspect
 import json
 from dataclasses import dataclass, fields
+from pathlib import Path
 from typing import ClassVar
 
 # the keys of every simulation section, beside the engine's own: (default, lower, upper)
@@ -83,6 +85,19 @@ class SimStep:
 
     def seed_suffix(self):
         return ""
+
+    def run_args(self):
+        """The keyword arguments of a simulator's simulate() that every step fixes the same way."""
+        return {
+            "particles": self.particles,
+            "tau": self.tau,
+            "discard": self.discard,
+            "seed": self.random_seed,
+            "r0": self.r0,
+            "omega_zero": self.omega_zero,
+            "step": self.step,
+            "progress": False,
+        }
 
     @property
     def window(self):
@@ -189,8 +204,8 @@ class Engine:
         return float(params.get("kernel", 0.0))
 
     def sources(self):
-        """Paths of the files whose change invalidates a calibration."""
-        return []
+        """Paths of the files whose change invalidates a calibration: the engine's folder."""
+        return sorted(Path(inspect.getfile(type(self))).parent.glob("*.py"))
 
     def execute(self, step):
         """Run one step; returns {table name: rows}."""

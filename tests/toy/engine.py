@@ -4,7 +4,6 @@ scene section [toy] (with an own key `spread`), steps, cost, execution and table
 
 import time
 from dataclasses import dataclass
-from pathlib import Path
 from typing import ClassVar
 
 import numpy as np
@@ -38,11 +37,30 @@ def simulate(point, particles, tau, r0, seed, spread):
         cos = np.einsum("ij,ij->i", v, w) ** 2 / (np.einsum("ij,ij->i", v, v) * np.einsum("ij,ij->i", w, w))
         c2.append(float(np.mean(cos)))
     n = len(r)
-    err = lambda x: float(np.std(x) / np.sqrt(max(n - 1, 1)))
-    return SimResult(eps_n=point[0], eps_t=point[1], q=point[2], particles=particles, seed=seed, tau=tau,
-                     discard=0.0, step=1.0, r=float(np.mean(r)), r_err=err(r), cos2=float(np.mean(c2)),
-                     cos2_err=err(c2), collisions=0, collisions_per_particle=0.0, samples=n, log_T=0.0,
-                     wall_s=0.0, backend="numpy")  # fmt: skip
+
+    def err(x):
+        return float(np.std(x) / np.sqrt(max(n - 1, 1)))
+
+    return SimResult(
+        eps_n=point[0],
+        eps_t=point[1],
+        q=point[2],
+        particles=particles,
+        seed=seed,
+        tau=tau,
+        discard=0.0,
+        step=1.0,
+        r=float(np.mean(r)),
+        r_err=err(r),
+        cos2=float(np.mean(c2)),
+        cos2_err=err(c2),
+        collisions=0,
+        collisions_per_particle=0.0,
+        samples=n,
+        log_T=0.0,
+        wall_s=0.0,
+        backend="numpy",
+    )
 
 
 class ToyEngine(Engine):
@@ -67,9 +85,6 @@ class ToyEngine(Engine):
 
     def seconds(self, params, step):
         return params["per_particle_tau"] * step.particles * max(1, int(step.tau))
-
-    def sources(self):
-        return [Path(__file__)]
 
     def execute(self, step):
         self.runs.append(step.key)
