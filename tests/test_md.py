@@ -6,6 +6,7 @@ test_md_validation.py (make validate).
 Tolerances of statistical tests are multiples (Z) of standard errors measured by
 statistics.mean_error or from independent seeds."""
 
+import ast
 import copy
 import json
 import math
@@ -22,7 +23,9 @@ from roughgas.sim import Gas, initial_state
 pytestmark = pytest.mark.skipif(not md.HAVE_NUMBA, reason="the MD needs numba")
 
 if md.HAVE_NUMBA:
-    from roughgas.md import cells, dynamics, events, initial, observables, scheduler, state
+    from numba import njit
+
+    from roughgas.md import cells, dynamics, events, initial, observables, plugins, sampling, scheduler, state
 
 Z = 4.0
 ROOT = Path(__file__).resolve().parent.parent
@@ -75,7 +78,8 @@ def test_collision_at_contact(eps_n, eps_t):
         lever = s.p[:2, :3] - rc
         L0 = q * w + np.cross(lever, v)
         g0 = v[0] - v[1] + np.cross(n, w[0] + w[1])
-        dynamics.collide(s.p, state.velocities(s), s.w, 0, 1, 0.0, s.prm, True, s.acc)
+        keep = state.KEEP_VIRIAL | state.KEEP_CHAOS
+        dynamics.collide(s.p, state.velocities(s), s.w, 0, 1, 0.0, s.prm, True, keep, s.acc)
         v1, w1 = state.velocities(s), s.w
         np.testing.assert_allclose(v1.sum(axis=0), v.sum(axis=0), atol=1e-14)
         np.testing.assert_allclose(q * w1 + np.cross(lever, v1), L0, atol=1e-13)
@@ -117,7 +121,7 @@ def test_no_overlap_event_by_event(n, phi, cell, eps):
         assert s.iprm[state.I_NC] == 3
     last = 0.0
     for _ in range(3000):
-        assert events.run(s, int(s.tally[state.T_COLL]) + 10, 1) in (state.OK, state.EVENT_CAP)
+        assert events.run(s, int(s.tally[state.T_COLL]) + 10, 1) in (md.checks.OK, md.checks.EVENT_CAP)
         assert _min_distance(s) > 2.0 - 1e-10
         assert s.acc[state.A_NOW] >= last
         last = s.acc[state.A_NOW]
@@ -125,7 +129,7 @@ def test_no_overlap_event_by_event(n, phi, cell, eps):
 
 
 def _run_collisions(s, k):
-    assert events.run(s, int(s.tally[state.T_COLL]) + k, 10**8) == state.OK
+    assert events.run(s, int(s.tally[state.T_COLL]) + k, 10**8) == md.checks.OK
 
 
 @pytest.mark.parametrize("boost", [False, True])
@@ -352,3 +356,134 @@ def test_contact_value_of_approaching_pairs():
     assert abs(res.g_contact - res.g_collisions) < Z * math.hypot(res.g_contact_err, res.g_collisions_err)
     assert g_all - res.g_contact > Z * math.hypot(e_all, res.g_contact_err)
     assert g_all / res.g_contact < 1.5 + Z * e_all
+
+
+def test_observables_are_the_registered_plugins():
+    """Every observe name is a plugin in the registry; the public tuple is unchanged."""
+    assert md.OBSERVABLES == sim.OBSERVABLES + ("pressure", "g_contact", "density", "vortex", "chaos")
+    assert md.OBSERVABLES == tuple(plugins.REGISTRY)
+    for cls in (*plugins.REGISTRY.values(), *plugins.ALWAYS, *plugins.FLAGS.values()):
+        assert issubclass(cls, sampling.Plugin)
+
+
+@pytest.mark.parametrize(
+    "observe,keeps",
+    [
+        (("r", "cos2"), 0),
+        (sim.CUMULANTS + ("g_contact", "density", "vortex"), 0),
+        (("pressure",), 1),
+        (("chaos", "r"), 2),
+        (md.OBSERVABLES, 3),
+    ],
+)
+def test_the_kernel_keeps_only_the_sums_asked_for(observe, keeps):
+    """The per-collision sums (virial; |n.v_ij| and v_i.v_j) are kept only for a plugin that reads
+    them; without the bit their accumulators stay exactly 0."""
+    assert (state.KEEP_VIRIAL, state.KEEP_CHAOS) == (1, 2)
+    obs = sampling.Observers(plugins.build(observe, series=True, histogram=True), True)
+    assert obs.keeps == keeps
+    s = _gas(300, 0.1, seed=12)
+    s.iprm[state.I_KEEP] = obs.keeps
+    _run_collisions(s, 300)
+    assert (s.acc[state.A_VIRIAL] != 0) == bool(keeps & state.KEEP_VIRIAL)
+    assert (s.acc[state.A_GN] != 0) == (s.acc[state.A_V12] != 0) == bool(keeps & state.KEEP_CHAOS)
+
+
+def test_a_new_observable_is_one_plugin(monkeypatch):
+    """A plugin class plus its name in the registry: the loop samples it, the kernel keeps the sum
+    it asked for, and its closing lands in the result."""
+
+    class Virial(sampling.Plugin):
+        keeps = state.KEEP_VIRIAL
+
+        def sample(self, snap):
+            self.put(snap, "virial_sum", snap.sums["virial"])
+
+        def close(self, run, stats):
+            return {"spatial": {"virial_sum": stats.mean("virial_sum")}}
+
+    monkeypatch.setitem(plugins.REGISTRY, "virial_sum", Virial)
+    res = md.simulate(
+        0.9, 0.5, 0.4, particles=500, packing=0.1, tau=4, discard=1, observe=("r", "virial_sum")
+    )
+    assert res.spatial["virial_sum"] > 0 and res.errors["virial_sum"]["effective_samples"] > 0
+    assert res.pressure is None and "pressure" not in res.errors and res.r is not None
+
+
+def test_borrowed_views_are_the_arrays():
+    """events.borrow (numba.extending.intrinsic and llvmlite only): a view with the array's data,
+    shape and strides, through which writes land in the array, for any layout."""
+
+    @njit
+    def through(a):
+        b = events.borrow(a)
+        b[1, 1] = -1.0
+        return b.shape[0], b.shape[1], b.strides[0], b.sum()
+
+    base = np.arange(24.0).reshape(6, 4)
+    for a in (base.copy(), base[:, 1:3], base[::2]):
+        want = a.copy()
+        want[1, 1] = -1.0
+        assert through(a) == (a.shape[0], a.shape[1], a.strides[0], want.sum())
+        np.testing.assert_array_equal(a, want)
+
+
+def _is_own(node):
+    """An import of one of our own modules (relative, or of roughgas)."""
+    if isinstance(node, ast.ImportFrom):
+        return node.level > 0 or (node.module or "").startswith("roughgas")
+    return isinstance(node, ast.Import) and any(a.name.startswith("roughgas") for a in node.names)
+
+
+def _own_imports(path):
+    """(the md modules it imports, anywhere; the imports of our own modules inside functions)."""
+    tree = ast.parse(path.read_text())
+    names = {p.stem for p in path.parent.glob("*.py")}
+    functions = [n for n in ast.walk(tree) if isinstance(n, (ast.FunctionDef, ast.AsyncFunctionDef))]
+    local = [f"{path.name}:{sub.lineno}" for f in functions for sub in ast.walk(f) if _is_own(sub)]
+    top = set()
+    for sub in (s for node in tree.body for s in ast.walk(node)):
+        if isinstance(sub, ast.ImportFrom) and sub.level == 1:
+            if sub.module:
+                top.add(sub.module.split(".")[0])
+            else:
+                top |= {a.name if a.name in names else "__init__" for a in sub.names}
+    return top, local
+
+
+def test_md_has_no_import_cycles_and_no_local_imports():
+    folder = ROOT / "roughgas" / "md"
+    graph, local = {}, []
+    for path in sorted(folder.glob("*.py")):
+        graph[path.stem], found = _own_imports(path)
+        local += found
+    assert not local, f"function-local imports of our own modules: {local}"
+    done, stack = set(), []
+
+    def visit(m):
+        assert m not in stack, f"import cycle: {' -> '.join(stack[stack.index(m) :] + [m])}"
+        if m not in done:
+            stack.append(m)
+            for dep in sorted(graph.get(m, ())):
+                visit(dep)
+            stack.pop()
+            done.add(m)
+
+    for m in graph:
+        visit(m)
+
+
+def test_md_imports_without_numba():
+    """Without numba the package imports, names its observables and its errors, and simulate()
+    says what is missing."""
+    code = (
+        "import sys; sys.modules['numba'] = None\n"
+        "from roughgas import md, sim\n"
+        "assert not md.HAVE_NUMBA and issubclass(md.MDSelfCheckError, sim.SelfCheckError)\n"
+        "try:\n    md.simulate(0.9, 0.5, 0.4, particles=100, packing=0.1, tau=1)\n"
+        "except ValueError as e:\n    print(' '.join(md.OBSERVABLES), '|', e)\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+    names, message = out.stdout.strip().split(" | ")
+    assert tuple(names.split()) == md.OBSERVABLES and "numba" in message

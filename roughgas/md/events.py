@@ -58,9 +58,11 @@ BORROWED_FIELDS = ("meminfo", "parent")  # of numba's array struct: nulled, so n
 def borrow(typingctx, arr):
     """A view of arr without its meminfo, so passing it around costs no atomic reference counting.
 
-    numba increfs every array argument of every call; in the event loop that was 60 % of the time.
-    The views live only inside run() and predict_all(), while their State holds the arrays.  Public
-    API only: numba.extending.intrinsic, the data model's field positions and llvmlite's builder.
+    numba increfs and decrefs the array arguments of its calls; without the views the event loop
+    runs about 8 % slower (numba 0.68; 60 % when it was written).  The views live only inside
+    run() and predict_all(), while their State holds the arrays.  No private numba module: the
+    intrinsic asks the array's data model (handed to codegen) where meminfo and parent sit and
+    nulls them with llvmlite's IR builder; a numba that renames them fails to compile, naming them.
     """
     if not isinstance(arr, types.Array):
         return None
