@@ -11,6 +11,8 @@ import sys
 import time
 from pathlib import Path
 
+from . import emit
+
 ROOT = Path(__file__).resolve().parent.parent
 
 
@@ -22,8 +24,6 @@ def main(argv=None):
     p.add_argument("--out", type=Path, default=ROOT / "generated", help="output folder (default generated/)")
     args = p.parse_args(argv)
     t0 = time.perf_counter()
-    from . import emit
-
     if args.command == "emit":
         names = emit.write(args.out)
         print(f"wrote {', '.join(names)} to {args.out} ({time.perf_counter() - t0:.1f} s)", file=sys.stderr)

@@ -23,6 +23,7 @@ from .model import (
     T,
     Ttilde,
     a,
+    ansatz_weight,
     b,
     dot,
     eta_n,
@@ -36,6 +37,8 @@ from .model import (
     q,
     r,
     single_delta,
+    v1,
+    w1,
     x,
 )
 from .moments import collision_average, gaussian_average
@@ -58,8 +61,6 @@ def pair_rate(name):
 
 def delta_of_b():
     """<Delta> under the ansatz (8) to first order in b; eq. (31) says 30 b Ttilde^2 Rtilde^2."""
-    from .model import ansatz_weight, v1, w1
-
     d1 = single_delta(v1, w1)
     return sp.expand(gaussian_average(d1) + b * gaussian_average(d1, ansatz_weight(v1, w1)))
 
@@ -70,8 +71,6 @@ def cos2_of_b():
     The Gaussian factorises into |v|, |w| and the angle between them, which is uniform, so
     <v^2 w^2 P2(c) c^2> = <v^2><w^2> <P2(c) c^2>_c with <P2(c) c^2>_c = 2/15 for c uniform in [-1, 1].
     """
-    from .model import v1, w1
-
     c = sp.Symbol("c")
     angular = sp.integrate(sp.Rational(3, 2) * (c**2 - sp.Rational(1, 3)) * c**2, (c, -1, 1)) / 2
     return sp.Rational(1, 3) + b * angular * gaussian_average(dot(v1, v1) * dot(w1, w1))

@@ -11,7 +11,7 @@ from functools import cache
 import sympy as sp
 
 from .evolution import derive
-from .model import ETA, eps_n, eta_n, eta_t
+from .model import ETA, R, T, a, b, eps_n, eta_n, eta_t, m, q
 
 A, B, C, A0, B0, C0, A1, B1 = sp.symbols("A B C A0 B0 C0 A1 B1", real=True)
 r, x, tau = sp.symbols("r x tau", real=True)
@@ -112,8 +112,6 @@ def b_rate():
 
     Returned in T, R, b, q, m, a (abstract coefficients), with the x^2 term of eq. (92) kept.
     """
-    from .model import R, T, a, b, m, q
-
     scale = T * R / (q * m**2 * a**2)
     log_sum = (LOG_RATE_T + LOG_RATE_R).subs({x: b * scale, r: R / T})
     xdot = x_rate().subs({x: b * scale, r: R / T})

@@ -9,8 +9,10 @@ from dataclasses import dataclass, field
 
 import sympy as sp
 
+from . import paper
 from . import relations as rel
 from . import scaling as sc
+from . import sonine as so
 from .evolution import COEFFICIENT_NAMES, derive
 from .model import eps_n, eta_n, eta_t, q
 
@@ -54,8 +56,6 @@ def horner_forms(coefficients):
 
 
 def _paper_coefficients():
-    from . import paper
-
     return paper.COEFFICIENTS
 
 
@@ -261,16 +261,12 @@ def _accurate():
 
 
 def _sonine_rates(level):
-    from . import sonine as so
-
     ev = so.evolution(level)
     return {k: v for k, v in ev.items() if k != "dr"}
 
 
 def _sonine():
     """The Sonine closures of derivation/sonine.py (levels 1-3), module generated/sonine.py."""
-    from . import sonine as so
-
     out = []
     for level in (1, 2, 3):
         terms = so.closure(level)[0]

@@ -18,9 +18,9 @@ from pathlib import Path
 import mpmath as mp
 import numpy as np
 
-from roughgas import theory
-from roughgas.scenes import budget, cost, plan, scene
+from roughgas import dsmc, theory
 from roughgas.atomic import replacing
+from roughgas.scenes import budget, cost, plan, scene
 
 from . import reference as ref
 from .dsmc_validation import QUANTITIES, steady_run
@@ -88,8 +88,6 @@ def biases(progress):
         "finite N (N = 2003 against 400003)": {k: _diff(small, big, k) for k in QUANTITIES},
         "step (1.0 against 0.25 τ per sweep)": {k: _diff(coarse, fine, k) for k in QUANTITIES},
     }
-    from roughgas import dsmc
-
     r0, W = 1.0, 100.0
     rel = budget.relaxation(POINT, r0)
     planned = budget.choose_discard(rel, QUANTITIES, 200_003, W)

@@ -12,6 +12,8 @@ from pathlib import Path
 
 import sympy as sp
 
+import roughgas.collision
+import roughgas.parameters
 from derivation import paper
 from derivation.evolution import COEFFICIENT_NAMES, rates_in_x
 from derivation.model import R, T, a, eta_values, m, x
@@ -348,9 +350,6 @@ def _inputs():
     code = [
         here / f for f in ("comparison.py", "relation_checks.py", "montecarlo.py", "comparison_report.py")
     ]
-    import roughgas.collision
-    import roughgas.parameters
-
     return [*gen, *der, *code, Path(roughgas.collision.__file__), Path(roughgas.parameters.__file__)]
 
 

@@ -13,6 +13,8 @@ import numpy as np
 from roughgas import dsmc, sim, theory
 from roughgas.scenes import budget
 
+from .tables import Report
+
 POINTS = [(0.7, 0.5, 0.4), (0.9, 0.0, 0.4), (0.9, -0.5, 0.4), (0.5, -0.5, 0.2), (0.95, 0.7, 2 / 3)]
 SIZES = [2_000, 100_000, 300_000, 1_000_000, 250_001]  # 250001: odd, and 250001 mod 2048 < 1024
 NUMPY_SIZE, NUMPY_WINDOW = 100_000, 200.0
@@ -186,8 +188,6 @@ def _pm(key, digits=5):
 
 def report(progress=print):
     """reports/dsmc-validation.{md,json}."""
-    from .tables import Report
-
     rep = Report(
         "dsmc-validation",
         "DSMC validation",

@@ -7,8 +7,8 @@ from scipy.integrate import solve_ivp
 
 from derivation import paper
 from derivation import relations as rel
-from derivation.evolution import cos2_of_b, delta_of_b, derive
-from derivation.model import Rtilde, Ttilde, b, eps_t, eta_n, eta_t, eta_values, q
+from derivation.evolution import cos2_of_b, delta_of_b, derive, rates_in_x
+from derivation.model import R, Rtilde, T, Ttilde, a, b, eps_t, eta_n, eta_t, eta_values, m, q, x
 
 Bp = sp.Symbol("B", positive=True)
 _ON_ROOT = {rel.A: rel.C + Bp * (rel.r - 1 / rel.r)}  # r = r_inf^(0): B r^2 - (A - C) r - B = 0
@@ -175,9 +175,6 @@ def relation_rows():
 
 def _form_rows(coeffs, form):
     """eqs. (12), (14): the derived rates against the printed forms with the derived coefficients."""
-    from derivation.evolution import rates_in_x
-    from derivation.model import R, T, a, m, x
-
     rates = rates_in_x()
     c = {rel.COEFF_SYMBOLS[k]: v for k, v in coeffs.items()}
     A, B, C = rel.A, rel.B, rel.C

@@ -22,12 +22,21 @@ from pathlib import Path
 import numpy as np
 import sympy as sp
 
+import derivation.model
+import derivation.sonine
+import derivation.sonine_moments
+import roughgas.collision
+import roughgas.parameters
 from derivation import sonine as so
+from derivation.evolution import derive
 from derivation.model import eta_n, eta_t, q, r
+from roughgas import sonine as runtime
 from roughgas.collision import collide
 from roughgas.parameters import etas
 
 from . import montecarlo as mc
+from .cache import cached
+from .tables import Report
 
 _N = np.array([0.0, 0.0, 1.0])
 NAMES = ("a20", "a02", "a11", "a00", "b10", "b01")
@@ -174,8 +183,6 @@ def mc_evidence(levels=(1, 2, 3), points=MC_POINTS, samples=4_000_000, chunks=40
 
 def published_checks():
     """[(check, source, holds: bool, detail)] exact symbolic reductions of the closures."""
-    from derivation.evolution import derive
-
     e = sp.Symbol("alpha")
     out = []
     smooth = {eta_t: 0, eta_n: (1 + e) / 2}
@@ -267,12 +274,6 @@ def _mc_json(samples):
 
 def _inputs():
     """What the Monte Carlo checks, by content: the closures' derivation and the numpy collision rule."""
-    import derivation.model
-    import derivation.sonine
-    import derivation.sonine_moments
-    import roughgas.collision
-    import roughgas.parameters
-
     mods = (
         derivation.model,
         derivation.sonine,
@@ -285,8 +286,6 @@ def _inputs():
 
 def _breakdown(levels=(1, 2, 3), qs=(0.2, 0.4, 2 / 3)):
     """Where each level has a physical root, over eps_n x eps_t for several q (runtime, emitted code)."""
-    from roughgas import sonine as runtime
-
     en_axis, et_axis = np.round(np.linspace(0.5, 1.0, 11), 3), np.round(np.linspace(-0.95, 0.95, 39), 3)
     rows = []
     for q_ in qs:
@@ -312,9 +311,6 @@ def _breakdown(levels=(1, 2, 3), qs=(0.2, 0.4, 2 / 3)):
 def report(progress=print, full=False):
     """reports/sonine.{md,json}: the closures' ansatz, Monte Carlo evidence, published reductions and
     where each level has a physical root."""
-    from .cache import cached
-    from .tables import Report
-
     progress("  sonine: Monte Carlo of the collision integrals ...")
     mc, hit = cached(
         "sonine-mc", _inputs(), {"points": MC_POINTS, "coeffs": MC_COEFFS}, lambda: _mc_json(4_000_000), full

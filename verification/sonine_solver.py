@@ -14,6 +14,7 @@ from scipy.optimize import root
 
 from derivation import sonine as so
 from derivation.model import eta_n, eta_t, q, r
+from roughgas import theory
 from roughgas.parameters import etas
 
 NAMES = ("a20", "a02", "a11", "a00", "b10", "b01")
@@ -131,8 +132,6 @@ def steady_state(eps_n, eps_t, q_, level, tau_max=20000.0, blowup=50.0, **overri
     """
     from scipy.integrate import solve_ivp
 
-    from roughgas import theory
-
     en, et = map(float, etas(eps_n, eps_t, q_)[:2])
     names, f = _residual(_spec(level, override), en, et, q_)
     r0 = float(theory.steady_state(eps_n, eps_t, q_, method="exact").r)
@@ -162,8 +161,6 @@ def steady_state(eps_n, eps_t, q_, level, tau_max=20000.0, blowup=50.0, **overri
 
 def steady_states(eps_n, eps_t, q_, levels=(1, 2, 3), **override):
     """Level 0 (the paper, exact fixed point) and each level."""
-    from roughgas import theory
-
     st = theory.steady_state(eps_n, eps_t, q_, method="exact")
     out = {0: {"r": float(st.r), "cos2": float(st.cos2), "a00": 6 * float(st.x), "ok": True}}
     for level in levels:

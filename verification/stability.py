@@ -11,13 +11,16 @@ import numpy as np
 import sympy as sp
 
 import generated
+from derivation import relations as rel
 from derivation import scaling as sc
+from derivation import sonine as so
 from derivation.model import eta_n as eta_n_sym
 from derivation.model import eta_t as eta_t_sym
 from derivation.model import q as q_sym
-from roughgas import coefficients
+from roughgas import coefficients, parameters, sonine, theory
 
 from . import reference as ref
+from .tables import Report
 
 RTOL = 1e-12
 TINY = float(np.finfo(float).tiny)  # below: subnormal or zero, relative digits undefined
@@ -65,8 +68,6 @@ def _max(vals):
 
 def evaluate(case):
     """{function: (max rel error, note)} for one hard case."""
-    from roughgas import theory
-
     _, _, en, et, qq, omt = case
     out = {}
     c = coefficients.derived(en, et, qq, one_minus_eps_t=omt)
@@ -114,8 +115,6 @@ def evaluate(case):
 
 
 def smooth_limit_rows():
-    from roughgas import theory
-
     rows = []
     for method in ("linear", "exact"):
         errs = []
@@ -140,8 +139,6 @@ def _mp_rhs(en, et, qq, omt, correlations=True):
         sc.B1h,
         sc.C0h,
     ]
-    from derivation import relations as rel
-
     args[0] = rel.x
     args[3:7] = [rel.A, rel.C, rel.A0, rel.A1]
     fns = {k: sp.lambdify(args, rel_s[k], "mpmath") for k in ("dlnT", "dlnr", "dx")}
@@ -166,8 +163,6 @@ def _mp_rhs(en, et, qq, omt, correlations=True):
 def evolve_rows():
     """evolve against an mpmath Taylor-series solution (mp.odefun, 25 digits) to tau = 10 (ln T,
     ln r and cos2), and ln T at tau = 1e6 against the exact steady decay rate; bound rtol 1e-8."""
-    from roughgas import theory
-
     rows = []
     for label, en, et, qq, omt, r0 in (
         ("generic", 0.9, 0.5, 0.4, None, 1.0),
@@ -203,8 +198,6 @@ def evolve_rows():
 
 @cache
 def _sonine_residual(level):
-    from derivation import sonine as so
-
     args = [eta_n_sym, eta_t_sym, q_sym, *so.unknowns(level)]
     return sp.lambdify(args, so.steady_residual(level), "mpmath")
 
@@ -212,8 +205,6 @@ def _sonine_residual(level):
 def sonine_rows(levels=(1, 2, 3), dps=30):
     """Each Sonine level at the eps-box hard cases: the float64 root against an mpmath root of the
     same equations (findroot at dps digits from the float root), or 'no physical root'."""
-    from roughgas import parameters, sonine
-
     rows = []
     for cat, label, en, et, qq, _ in cases():
         if et is None or et == 1.0:
@@ -266,8 +257,6 @@ def _results():
 
 def report(progress=print):
     """reports/stability.{md,json}: every public numeric function against mpmath."""
-    from .tables import Report
-
     progress("  stability: float64 against mpmath over the hard cases ...")
     data = _results()
     funcs = list(data["cases"][0]["results"])

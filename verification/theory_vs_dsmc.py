@@ -12,9 +12,10 @@ import math
 
 import numpy as np
 
-from roughgas import theory
+from roughgas import md, theory
 
 from .dsmc_validation import steady_run, transient
+from .md_density import COLUMNS, density_scan
 from .tables import Report
 
 GRID = (
@@ -57,8 +58,6 @@ def _theory(p):
 
 def _md(p, row, seed):
     """The event-driven MD at low density over the DSMC's discard and a window of <= MD_WINDOW."""
-    from roughgas import md
-
     window = min(row["tau"] - row["discard"], MD_WINDOW)
     res = md.simulate(
         *p,
@@ -191,8 +190,6 @@ def _value_tables(rep, rs):
 
 
 def _density(rep):
-    from .md_density import COLUMNS, density_scan
-
     rows = density_scan(*DENSITY_POINT, PACKINGS, particles=20_011, tau=150.0, discard=50.0)
     cols = [("method", "method", ""), ("packing", "φ", "g"), ("particles", "N", "d")]
     cols += [(k, head, f".{digits}g") for head, k, _, digits, _ in COLUMNS]
