@@ -411,7 +411,7 @@ def test_a_new_observable_is_one_plugin(monkeypatch):
 
 
 def test_borrowed_views_are_the_arrays():
-    """events.borrow (numba.extending.intrinsic and llvmlite only): a view with the array's data,
+    """events.borrow (numba.extending.intrinsic, no private numba module): a view with the array's data,
     shape and strides, through which writes land in the array, for any layout."""
 
     @njit

@@ -18,7 +18,6 @@ Granular Dynamics, ch. 3).  run() returns to Python after a given number of coll
 
 import math
 
-from llvmlite import ir
 from numba import njit, types
 from numba.extending import intrinsic
 
@@ -62,7 +61,8 @@ def borrow(typingctx, arr):
     runs about 8 % slower (numba 0.68; 60 % when it was written).  The views live only inside
     run() and predict_all(), while their State holds the arrays.  No private numba module: the
     intrinsic asks the array's data model (handed to codegen) where meminfo and parent sit and
-    nulls them with llvmlite's IR builder; a numba that renames them fails to compile, naming them.
+    nulls them with the llvmlite IR builder it is given; a numba that renames them fails to
+    compile, naming them.
     """
     if not isinstance(arr, types.Array):
         return None
@@ -72,7 +72,8 @@ def borrow(typingctx, arr):
         view = args[0]
         for name in BORROWED_FIELDS:
             k = model.get_field_position(name)
-            view = builder.insert_value(view, ir.Constant(view.type.elements[k], None), k)
+            null = view.type.elements[k](None)  # an llvmlite type called on None: its null constant
+            view = builder.insert_value(view, null, k)
         return view
 
     return arr(arr), codegen
