@@ -10,7 +10,7 @@ Steady state: pseudo-transient continuation (a damped Newton that follows the dy
 Keyes 1998) seeded from the paper's exact fixed point with the cumulants at zero, as the DSMC
 starts; the step grows as the residual falls (switched evolution relaxation), so far from the
 root it integrates eqs. (3)+ansatz and near it converges like Newton.  A root is physical if it
-converged, is linearly stable, keeps the moments in range (a20, a02 >= -2/5, a11 > -1, |a| <= 50)
+converged, is linearly stable, keeps the moments in range (a20, a02 >= -2/5, a11 > -1, ``|a| <= 50``)
 and the w^4 moment relaxes (generated.sonine1_a02_self_rate < 0).  The closures have no physical
 root near the smooth limit and at strong inelasticity with moderate roughness, where the spin
 distribution grows an algebraic tail (reports/sonine.md).
@@ -24,6 +24,8 @@ from scipy.integrate import solve_ivp
 import generated
 
 from . import coefficients, fixed_point, parameters
+
+__all__ = ["SonineEvolution", "SonineSteady", "evolve", "steady_state"]
 
 LEVELS = (1, 2, 3)
 BASE = ("a20", "a02", "a11", "a00")
@@ -41,7 +43,34 @@ def _check_level(level):
 
 
 def rates(level, eta_n, eta_t, q, log_r, coefficients):
-    """(d ln r, d coefficient...) per dtau; coefficients: sequence of the level's arrays."""
+    """Evaluate the right-hand sides of a Sonine closure: d ln r/dtau and the cumulants' rates.
+
+    The emitted ``generated.sonine1_rates`` (and levels 2, 3) at temperature ratio
+    r = exp(log_r); tau = omega_E t.  Not in ``__all__``: the residual of `steady_state`, used
+    by the tests to check its roots.
+
+    Parameters
+    ----------
+    level : {1, 2, 3}
+        The Sonine closure.
+    eta_n : float or numpy.ndarray
+        The normal parameter (1 + eps_n)/2 of eq. (def_etaeta).
+    eta_t : float or numpy.ndarray
+        The tangential parameter (q/2)(1 - eps_t)/(1 + q) of eq. (def_etaeta).
+    q : float or numpy.ndarray
+        Reduced moment of inertia, q > 0 with I = q m a^2.
+    log_r : float or numpy.ndarray
+        The logarithm of the temperature ratio r = R/T.
+    coefficients : sequence of numpy.ndarray
+        The level's cumulants in the order of ``TERMS[level]`` (a20, a02, a11, a00, and b10,
+        b01 at level 3).
+
+    Returns
+    -------
+    numpy.ndarray
+        Stacked along the first axis: d ln r/dtau, then d a/dtau for each cumulant of
+        ``TERMS[level]``.
+    """
     out = _RATES[level](eta_n, eta_t, q, np.exp(log_r), *coefficients)
     return np.stack([out["dlnR"] - out["dlnT"], *[out["d" + t] for t in TERMS[level]]])
 
@@ -62,6 +91,54 @@ def _jacobian(level, eta, y):
 
 @dataclass(frozen=True)
 class SonineSteady:
+    """The steady state of a Sonine closure: r, <cos^2 theta>, <(c.w)^2> and the cumulants.
+
+    Returned by `steady_state` (and `roughgas.theory.steady_state` with method="sonine").
+    Arrays of the broadcast parameter shape (numpy scalars for a single point), read as
+    attributes or as keys (``ss["a20"]``); NaN where a point has no physical root and
+    missing="nan" was given.  The temperature ratio ``r`` = exp(log_r) is a property.
+
+    Parameters
+    ----------
+    level : int
+        The closure, 1, 2 or 3.
+    log_r : numpy.ndarray
+        The logarithm of the temperature ratio r = R/T.
+    x : numpy.ndarray
+        The paper's correlation x of eq. (89), a00/6.
+    cos2 : numpy.ndarray
+        The correlation <cos^2 theta> = 1/3 + (a00 - b10 - b01)/5.
+    cw2 : numpy.ndarray
+        The moment <(c.w)^2> = (3/4)(1 + a11) + (5/4) a00 of the reduced velocities c, w.
+    a20 : numpy.ndarray
+        The fourth cumulant of the velocities (coefficient of S2(c^2)).
+    a02 : numpy.ndarray
+        The fourth cumulant of the angular velocities (coefficient of S2(w^2)).
+    a11 : numpy.ndarray
+        The mixed cumulant (coefficient of S1(c^2) S1(w^2)).
+    a00 : numpy.ndarray
+        The coefficient of the spin-velocity correlation Psi; 6x in the paper's theory.
+    b10 : numpy.ndarray
+        The coefficient of Psi (c^2 - 7/2); 0 below level 3.
+    b01 : numpy.ndarray
+        The coefficient of Psi (w^2 - 7/2); 0 below level 3.
+    residual : numpy.ndarray
+        The largest absolute rate at the root (per unit tau).
+    physical : numpy.ndarray
+        Boolean: a converged, linearly stable root with the moments in range.
+
+    See Also
+    --------
+    steady_state : The function that computes it.
+
+    Examples
+    --------
+    >>> from roughgas import sonine
+    >>> ss = sonine.steady_state(0.9, 0.5, 0.4, level=1)
+    >>> round(float(ss.r), 4), round(float(ss["a20"]), 4), bool(ss.physical)
+    (0.3258, -0.0176, True)
+    """
+
     level: int
     log_r: np.ndarray
     x: np.ndarray  # a00/6, the paper's x of eq. (89)
@@ -78,9 +155,11 @@ class SonineSteady:
 
     @property
     def r(self):
+        """The steady temperature ratio r = R/T = exp(log_r)."""
         return np.exp(self.log_r)[()]
 
     def __getitem__(self, key):
+        """Return the field `key`: ``ss["a20"]`` is ``ss.a20``."""
         return getattr(self, key)
 
 
@@ -130,10 +209,59 @@ def _physical(level, eta, y, norm):
 
 
 def steady_state(eps_n, eps_t, q, *, level, missing="raise"):
-    """The steady state of a Sonine closure (level 1, 2 or 3), vectorised over broadcast grids.
+    """Compute the steady state of a Sonine closure (level 1, 2 or 3), vectorised over grids.
 
-    missing="raise" raises ValueError where a point has no physical root (naming how many and the
-    first); missing="nan" returns NaN there, with .physical False.
+    Beyond the paper: the paper's theory is the closure with a00 = 6x (eq. (89)) and all other
+    cumulants zero; levels 1-3 add the fourth cumulants a20, a02, a11 (and b10, b01 at
+    level 3).  The root is found by pseudo-transient continuation seeded from the exact fixed
+    point of eqs. (88) = (92) = 0 with the cumulants at zero, and kept if it is physical
+    (converged, linearly stable, moments in range).  The closures have no physical root near
+    the smooth limit and at strong inelasticity with moderate roughness (reports/sonine.md).
+
+    Parameters
+    ----------
+    eps_n : float or array_like
+        Normal coefficient of restitution, in [0, 1] (1 elastic).
+    eps_t : float or array_like
+        Tangential coefficient of restitution, in [-1, 1) (1 smooth, -1 perfectly rough).
+    q : float or array_like
+        Reduced moment of inertia, q > 0 with I = q m a^2 (2/5 for homogeneous spheres).
+        eps_n, eps_t and q broadcast against each other (numpy rules); the results have the
+        broadcast shape (numpy scalars for a single point).
+    level : {1, 2, 3}
+        The Sonine closure.
+    missing : {"raise", "nan"}, default "raise"
+        Where a point has no physical root: raise ValueError (naming how many points and the
+        first), or give NaN there with ``physical`` False.
+
+    Returns
+    -------
+    SonineSteady
+        The steady r, log_r, x, cos2, cw2 and cumulants, the residual and the ``physical`` mask,
+        arrays of the broadcast shape.
+
+    Raises
+    ------
+    ValueError
+        If `level` or `missing` is not one of its choices, any point has eps_t = 1 (smooth
+        spheres have no steady state), or (missing="raise") a point has no physical root;
+        naming the parameter and its range where eps_n, eps_t or q is out of range.
+    RuntimeError
+        If the Newton iteration for the seed (the exact fixed point) does not converge.
+
+    See Also
+    --------
+    roughgas.theory.steady_state : The paper's steady state (method="sonine" calls this).
+
+    Examples
+    --------
+    >>> from roughgas import sonine
+    >>> ss = sonine.steady_state(0.9, 0.5, 0.4, level=1)
+    >>> round(float(ss.cos2), 4), round(float(ss.cw2), 4)
+    (0.3289, 0.7461)
+    >>> ss = sonine.steady_state(0.9, [0.5, 0.99], 0.4, level=3, missing="nan")
+    >>> ss.physical.tolist(), ss.cos2.round(4).tolist()
+    ([True, False], [0.3291, nan])
     """
     _check_level(level)
     if missing not in ("raise", "nan"):
@@ -176,6 +304,48 @@ def _result(level, y, norm, ok, shape):
 
 @dataclass(frozen=True)
 class SonineEvolution:
+    """The time evolution of a Sonine closure: T, r, <cos^2 theta>, <(c.w)^2>, the cumulants.
+
+    Returned by `evolve` (and `roughgas.theory.evolve` with a level).  Every array has one
+    value per requested tau, in the order requested; NaN from where the closure ran away.  The
+    values are read as attributes or as keys (``ev["r"]``).
+
+    Parameters
+    ----------
+    level : int
+        The closure, 1, 2 or 3.
+    tau : numpy.ndarray
+        The requested times, tau = omega_E t, a 1-d array.
+    log_T : numpy.ndarray
+        The logarithm ln(T/T(0)).
+    r : numpy.ndarray
+        The temperature ratio r = R/T.
+    cos2 : numpy.ndarray
+        The correlation <cos^2 theta> = 1/3 + (a00 - b10 - b01)/5.
+    cw2 : numpy.ndarray
+        The moment <(c.w)^2> = (3/4)(1 + a11) + (5/4) a00.
+    coefficients : dict
+        The level's cumulants (a20, a02, a11, a00, and b10, b01 at level 3) at each tau.
+    nfev : int
+        The number of right-hand-side evaluations of the solver.
+    valid : numpy.ndarray
+        Boolean: False from where the closure ran away (a cumulant beyond 50 in magnitude, or
+        not finite); the values are NaN there.
+    runaway_tau : float or None
+        Where the closure ran away (it has no physical steady state there), None if it did not.
+
+    See Also
+    --------
+    evolve : The function that computes it.
+
+    Examples
+    --------
+    >>> from roughgas import sonine
+    >>> ev = sonine.evolve(0.9, 0.5, 0.4, level=2, r0=1.0, tau=[0.0, 50.0])
+    >>> sorted(ev.coefficients), ev.runaway_tau
+    (['a00', 'a02', 'a11', 'a20'], None)
+    """
+
     level: int
     tau: np.ndarray
     log_T: np.ndarray
@@ -188,12 +358,71 @@ class SonineEvolution:
     runaway_tau: float | None  # where it ran away (no physical steady state), None if it did not
 
     def __getitem__(self, key):
+        """Return the field `key`: ``ev["r"]`` is ``ev.r``."""
         return getattr(self, key)
 
 
 def evolve(eps_n, eps_t, q, *, level, r0, cos2_0=1 / 3, tau, rtol=1e-9, atol=1e-12):
-    """ln T/T(0), r, <cos^2>, <(c.w)^2> and the cumulants at tau, from a Maxwellian start with
-    R/T = r0 and a00 = 5 (cos2_0 - 1/3) (the other coefficients zero), for a Sonine level."""
+    """Integrate a Sonine closure in time: ln T/T(0), r, <cos^2 theta>, <(c.w)^2>, cumulants.
+
+    Beyond the paper, which integrates eqs. (12) and (14) (`roughgas.theory.evolve`): the
+    closure's rates (level 1, 2 or 3) from a Maxwellian start with R/T = r0 and
+    a00 = 5 (cos2_0 - 1/3), the other cumulants zero, integrated with scipy's ``solve_ivp``
+    (LSODA).  The integration stops where the closure runs away (a cumulant beyond 50 in
+    magnitude): there it has no physical steady state.
+
+    Parameters
+    ----------
+    eps_n : float
+        Normal coefficient of restitution, in [0, 1] (1 elastic); a single point.
+    eps_t : float
+        Tangential coefficient of restitution, in [-1, 1] (1 smooth, -1 perfectly rough).
+    q : float
+        Reduced moment of inertia, q > 0 with I = q m a^2 (2/5 for homogeneous spheres).
+    level : {1, 2, 3}
+        The Sonine closure.
+    r0 : float
+        The initial temperature ratio R(0)/T(0), finite and > 0 (the closure is written in
+        w = omega/sqrt(2R/I)).
+    cos2_0 : float, default 1/3
+        The initial <cos^2 theta>, meant to lie in [0, 1] (not checked here).
+    tau : float or array_like
+        The output times tau = omega_E t (omega_E the Enskog collision frequency), finite and
+        >= 0, a scalar or 1-d array in any order.
+    rtol : float, default 1e-9
+        The relative tolerance of ``solve_ivp``.
+    atol : float, default 1e-12
+        The absolute tolerance of ``solve_ivp``.
+
+    Returns
+    -------
+    SonineEvolution
+        One value per requested tau, in the order requested; NaN from ``runaway_tau`` on.
+
+    Raises
+    ------
+    ValueError
+        If `level` is not one of its choices, r0 is not finite and > 0, or tau is not a finite
+        non-negative scalar or 1-d array; naming the parameter and its range where eps_n, eps_t
+        or q is out of range.
+    TypeError
+        If eps_n, eps_t or q is not a single point.
+    RuntimeError
+        If ``solve_ivp`` fails other than by the runaway.
+
+    See Also
+    --------
+    steady_state : The closure's steady state.
+
+    Examples
+    --------
+    >>> from roughgas import sonine
+    >>> ev = sonine.evolve(0.9, 0.5, 0.4, level=2, r0=1.0, tau=[0.0, 5.0, 50.0])
+    >>> ev.r.round(4).tolist()
+    [1.0, 0.8131, 0.3594]
+    >>> ev.cos2.round(4).tolist(), bool(ev.valid.all())
+    ([0.3333, 0.3318, 0.3293], True)
+    """
     _check_level(level)
     eta = tuple(float(v) for v in parameters.etas(eps_n, eps_t, q))
     r0 = float(r0)

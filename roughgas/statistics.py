@@ -21,12 +21,42 @@ from dataclasses import dataclass
 
 import numpy as np
 
+__all__ = ["MeanError", "ar1_time", "autocorrelation", "integrated_time", "mean_error"]
+
 WINDOW_C = 6.0  # Sokal's window constant
 MIN_EFFECTIVE = 10.0  # below this many independent samples an error bar is itself uncertain
 
 
 @dataclass(frozen=True)
 class MeanError:
+    """The mean of a correlated series with its standard error; the result of `mean_error`.
+
+    var(mean) = sigma^2 tau_int/n with tau_int the integrated autocorrelation time in samples;
+    the error is flagged unreliable below MIN_EFFECTIVE = 10 effective independent samples.
+
+    Parameters
+    ----------
+    mean : float or None
+        The sample mean; None for an empty series.
+    stderr : float or None
+        The standard error of the mean; None for fewer than 4 samples.
+    tau_int : float or None
+        The integrated autocorrelation time, in samples (>= 1); None for fewer than 4 samples.
+    samples : int
+        The number n of samples.
+
+    See Also
+    --------
+    mean_error : The function that computes it.
+
+    Examples
+    --------
+    >>> from roughgas import statistics
+    >>> m = statistics.MeanError(mean=1.0, stderr=0.1, tau_int=5.0, samples=100)
+    >>> m.effective, m.reliable
+    (20.0, True)
+    """
+
     mean: float | None
     stderr: float | None
     tau_int: float | None  # integrated autocorrelation time, in samples
@@ -34,14 +64,22 @@ class MeanError:
 
     @property
     def effective(self):
-        """Effective number of independent samples, n / tau_int."""
+        """The effective number of independent samples, n/tau_int (None without tau_int)."""
         return None if not self.tau_int else self.samples / self.tau_int
 
     @property
     def reliable(self):
+        """Whether the error bar rests on at least MIN_EFFECTIVE = 10 independent samples."""
         return self.effective is not None and self.effective >= MIN_EFFECTIVE
 
     def info(self):
+        """Describe how the error was estimated, for a run's ``errors`` record.
+
+        Returns
+        -------
+        dict
+            ``tau_int_samples``, ``effective_samples``, ``reliable`` and ``method``.
+        """
         return {
             "tau_int_samples": self.tau_int,
             "effective_samples": self.effective,
@@ -51,7 +89,31 @@ class MeanError:
 
 
 def autocorrelation(x):
-    """Normalised autocorrelation rho(t), t = 0 .. n-1, by FFT (zero-padded, no wrap-around)."""
+    """Compute the normalised autocorrelation rho(t) of a series, t = 0 .. n-1, by FFT.
+
+    rho(t) = C(t)/C(0) with C(t) = sum_s (x_s - mean)(x_(s+t) - mean), the sum over the
+    n - t available pairs (zero-padded FFT, no wrap-around).
+
+    Parameters
+    ----------
+    x : array_like
+        The series, 1-d, at least one sample.
+
+    Returns
+    -------
+    numpy.ndarray
+        The autocorrelation rho(0) = 1, ..., rho(n-1); all zeros for a constant series.
+
+    See Also
+    --------
+    integrated_time : The integrated autocorrelation time from rho.
+
+    Examples
+    --------
+    >>> from roughgas import statistics
+    >>> statistics.autocorrelation([1.0, -1.0, 1.0, -1.0]).round(4).tolist()
+    [1.0, -0.75, 0.5, -0.25]
+    """
     x = np.asarray(x, float) - np.mean(x)
     n = len(x)
     f = np.fft.rfft(x, 2 * n)
@@ -60,7 +122,38 @@ def autocorrelation(x):
 
 
 def integrated_time(x, c=WINDOW_C):
-    """tau_int = 1 + 2 sum_{t=1}^{M} rho(t) with Sokal's window M >= c tau_int(M)."""
+    """Estimate the integrated autocorrelation time by Sokal's windowed sum.
+
+    tau_int = 1 + 2 sum_(t=1..M) rho(t), with the window M the smallest lag such that
+    M >= c tau_int(M) (the last lag if there is none); nonparametric, but biased low and noisy
+    when the window holds few correlation times.
+
+    Parameters
+    ----------
+    x : array_like
+        The series, 1-d.
+    c : float, default WINDOW_C = 6.0
+        Sokal's window constant.
+
+    Returns
+    -------
+    float
+        The integrated autocorrelation time in samples, at least 1.
+
+    See Also
+    --------
+    ar1_time : The AR(1) estimate; `mean_error` uses the larger of the two.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from scipy.signal import lfilter
+    >>> from roughgas import statistics
+    >>> rng = np.random.default_rng(0)
+    >>> x = lfilter([1.0], [1.0, -0.9], rng.random(20000) - 0.5)  # AR(1), tau_int = 19
+    >>> round(statistics.integrated_time(x))
+    20
+    """
     rho = autocorrelation(x)
     if not np.any(rho):
         return 1.0
@@ -72,7 +165,36 @@ def integrated_time(x, c=WINDOW_C):
 
 
 def ar1_time(x):
-    """tau_int of an AR(1) series with the lag-1 autocorrelation of x, finite-n form g(p, n)."""
+    """Estimate the integrated autocorrelation time of a series as an AR(1) process.
+
+    From the lag-1 autocorrelation rho1 with Kendall's bias correction p = rho1 + (1 + 4 rho1)/n
+    (clipped to [-0.99, 0.999]), the finite-n form
+    g(p, n) = (1 + p)/(1 - p) - 2 p (1 - p^n)/(n (1 - p)^2).
+
+    Parameters
+    ----------
+    x : array_like
+        The series, 1-d, at least one sample.
+
+    Returns
+    -------
+    float
+        The integrated autocorrelation time in samples; 1 for a constant series.
+
+    See Also
+    --------
+    integrated_time : Sokal's windowed estimate.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from scipy.signal import lfilter
+    >>> from roughgas import statistics
+    >>> rng = np.random.default_rng(0)
+    >>> x = lfilter([1.0], [1.0, -0.9], rng.random(20000) - 0.5)  # AR(1), tau_int = 19
+    >>> round(statistics.ar1_time(x))
+    19
+    """
     x = np.asarray(x, float) - np.mean(x)
     n = len(x)
     den = float(np.dot(x, x))
@@ -84,7 +206,41 @@ def ar1_time(x):
 
 
 def mean_error(x):
-    """Mean, standard error and tau_int of a correlated series (None where undefined)."""
+    """Compute the mean of a correlated series with its standard error.
+
+    var(mean) = sigma^2 tau_int/n, tau_int the larger of `integrated_time` and `ar1_time`
+    (capped at n - 1), and the sample variance corrected for the finite window,
+    sigma^2 = s^2 (n - 1)/(n - tau_int).  Used for the steady averages of the DSMC and the MD.
+
+    Parameters
+    ----------
+    x : array_like
+        The series, one value per sampling instant, 1-d.
+
+    Returns
+    -------
+    MeanError
+        The mean (None for an empty series), the standard error and tau_int (None for fewer
+        than 4 samples), and the number of samples.
+
+    See Also
+    --------
+    integrated_time : Sokal's windowed estimate of tau_int.
+    ar1_time : The AR(1) estimate of tau_int.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from scipy.signal import lfilter
+    >>> from roughgas import statistics
+    >>> rng = np.random.default_rng(0)
+    >>> x = lfilter([1.0], [1.0, -0.9], rng.random(20000) - 0.5)  # AR(1), tau_int = 19
+    >>> m = statistics.mean_error(x)
+    >>> round(m.tau_int), round(m.stderr, 3), m.reliable
+    (20, 0.021, True)
+    >>> statistics.mean_error([1.0, 2.0])
+    MeanError(mean=1.5, stderr=None, tau_int=None, samples=2)
+    """
     x = np.asarray(x, float)
     n = len(x)
     if n == 0:

@@ -20,6 +20,19 @@ from . import coefficients as coeffs
 from . import parameters, sonine
 from .fixed_point import exact, log_r_inf, pq
 
+__all__ = [
+    "Evolution",
+    "Relaxation",
+    "RelaxationRates",
+    "SteadyState",
+    "coefficients",
+    "evolve",
+    "relaxation",
+    "relaxation_rates",
+    "smooth_limit",
+    "steady_state",
+]
+
 _METHODS = ("linear", "exact", "sonine")
 _SOURCES = coeffs.SOURCES
 
@@ -31,7 +44,57 @@ def _choice(name, value, allowed):
 
 
 def coefficients(eps_n, eps_t, q, *, source="derived", one_minus_eps_t=None):
-    """A..B1, eqs. (13), (15)-(18): derived (tau = omega_E t) or as printed (source="paper")."""
+    """Compute the coefficients A, B, C, A0, B0, C0, A1, B1 of eqs. (13), (15)-(18).
+
+    The coefficients of the evolution equations (12) for T and R and (14) for the correlation
+    b: as derived from the collision rule in the paper's stated time unit tau = omega_E t
+    (omega_E the Enskog collision frequency), or exactly as printed (source="paper"), whose
+    unit is tau' = (4/3) omega_E t.  `roughgas.coefficients.values` does the work.
+
+    Parameters
+    ----------
+    eps_n : float or array_like
+        Normal coefficient of restitution, in [0, 1] (1 elastic).
+    eps_t : float or array_like or None
+        Tangential coefficient of restitution, in [-1, 1] (1 smooth, -1 perfectly rough);
+        None to give `one_minus_eps_t` instead.
+    q : float or array_like
+        Reduced moment of inertia, q > 0 with I = q m a^2 (2/5 for homogeneous spheres).
+        eps_n, eps_t and q broadcast against each other (numpy rules); the results have the
+        broadcast shape (numpy scalars for a single point).
+    source : {"derived", "paper"}, default "derived"
+        Which coefficients: as derived, or as printed in the paper (typos included).
+    one_minus_eps_t : float or array_like, optional
+        1 - eps_t, in [0, 2], given with eps_t=None: exact below 1 - eps_t = 1e-16, where eps_t
+        itself rounds to 1.
+
+    Returns
+    -------
+    dict
+        Float arrays of the broadcast shape, keyed ``A``, ``B``, ``C``, ``A0``, ``B0``, ``C0``,
+        ``A1``, ``B1``.  B, B0, B1 and C0 (proportional to eta_t^2) underflow to 0 below
+        1 - eps_t ~ 1e-154; `roughgas.coefficients.scaled` keeps them there.
+
+    Raises
+    ------
+    ValueError
+        If `source` is neither "derived" nor "paper" (the message calls it ``coefficients``);
+        naming the parameter and its range where eps_n, eps_t, one_minus_eps_t or q is out of
+        range, or the shapes where they do not broadcast.
+
+    See Also
+    --------
+    roughgas.coefficients.scaled : The B-type coefficients divided by eta_t^2.
+
+    Examples
+    --------
+    >>> from roughgas import theory
+    >>> c = theory.coefficients(0.9, 0.5, 0.4)
+    >>> round(float(c["A"]), 4), round(float(c["B"]), 4), round(float(c["C"]), 4)
+    (0.1518, 0.017, 0.1956)
+    >>> round(float(theory.coefficients(0.9, 0.5, 0.4, source="paper")["A"]), 4)
+    0.1138
+    """
     return coeffs.values(eps_n, eps_t, q, source=source, one_minus_eps_t=one_minus_eps_t)
 
 
@@ -53,9 +116,17 @@ class _Result:
     """Attribute and key access to a result."""
 
     def __getitem__(self, key):
+        """Return the field `key`: ``res["r"]`` is ``res.r``."""
         return getattr(self, key)
 
     def keys(self):
+        """Return the names of the result's values, as ``dict.keys`` would.
+
+        Returns
+        -------
+        list of str
+            The names, in order; ``res[name]`` gives each value.
+        """
         return [f.name for f in fields(self)]
 
 
@@ -64,13 +135,50 @@ _LOG_MAX = np.log(np.finfo(float).max)
 
 @dataclass(frozen=True)
 class SteadyState(_Result):
+    """The steady state of the paper's theory: r_inf, x_inf and <cos^2 theta>_inf, eq. (89).
+
+    Returned by `steady_state` for method="linear" (eqs. (93)-(96)) and method="exact".  The
+    values are arrays of the broadcast parameter shape (numpy scalars for a single point); they
+    are read as attributes or as keys, ``ss.cos2`` or ``ss["cos2"]``, and ``ss.keys()`` lists
+    ``r``, ``log_r``, ``x``, ``cos2``.  The temperature ratio ``r`` = exp(log_r) is a property.
+
+    Parameters
+    ----------
+    log_r : numpy.ndarray
+        The logarithm ln r_inf of the temperature ratio r = R/T: finite at every rough point,
+        +inf at eps_t = 1 (smooth spheres have no steady r).
+    x : numpy.ndarray
+        The correlation x_inf = b T R/(q m^2 a^2) = (5/6)(<cos^2 theta> - 1/3) of eq. (89);
+        0 at eps_t = 1.
+    cos2 : numpy.ndarray
+        The steady <cos^2 theta>_inf = 1/3 + (6/5) x_inf of eq. (89) (eq. (96) for the linear
+        route); 1/3 at eps_t = 1.
+
+    See Also
+    --------
+    steady_state : The function that computes it.
+
+    Examples
+    --------
+    >>> from roughgas import theory
+    >>> ss = theory.steady_state(0.9, 0.5, 0.4)
+    >>> ss.keys()
+    ['r', 'log_r', 'x', 'cos2']
+    >>> round(float(ss["cos2"]), 4), round(float(ss.log_r), 4)
+    (0.3297, -1.0711)
+    """
+
     log_r: np.ndarray  # ln(R/T); finite for every rough point, +inf at eps_t = 1
     x: np.ndarray  # b T R/(q m^2 a^2), eq. (89)
     cos2: np.ndarray  # <cos^2 theta>_inf
 
     @property
     def r(self):
-        """R/T; raises where it exceeds float64 (1 - eps_t below ~1e-154): use log_r there."""
+        """The steady temperature ratio r_inf = R/T = exp(log_r) (inf at eps_t = 1).
+
+        Raises ValueError where r exceeds the float64 range (1 - eps_t below ~1e-154): use
+        ``log_r`` there.
+        """
         lr = np.asarray(self.log_r)
         big = np.isfinite(lr) & (lr > _LOG_MAX)
         if np.any(big):
@@ -82,6 +190,13 @@ class SteadyState(_Result):
             return np.exp(lr)[()]
 
     def keys(self):
+        """Return the names of the steady-state values, as ``dict.keys`` would.
+
+        Returns
+        -------
+        list of str
+            ``["r", "log_r", "x", "cos2"]``; ``ss[name]`` gives each value.
+        """
         return ["r", "log_r", "x", "cos2"]
 
 
@@ -96,16 +211,86 @@ def steady_state(
     level=None,
     missing="raise",
 ):
-    """r_inf (and log_r), x_inf and <cos^2 theta>_inf, vectorised over broadcast grids.
+    """Compute the steady state r_inf, x_inf and <cos^2 theta>_inf, vectorised over grids.
 
-    method="linear": the paper's route, eqs. (93)-(96). method="exact": the physical fixed point
-    of the full eqs. (88) = (92) = 0 (the root continuous with r = 1, x = 0 at eps_n = 1,
-    eps_t = -1), found by Newton from the linear root.  eps_t = 1: r = inf, x = 0, cos2 = 1/3.
-    Evaluated in scaled variables (P = r eta_t^2, Q = eta_t^2/r), so the smooth limit eps_t -> 1
-    keeps its digits down to one_minus_eps_t = 1e-300.
-    method="sonine" with level=1, 2 or 3: beyond the paper, the Sonine closures of
-    roughgas/sonine.py (also the cumulants a20, a02, a11, a00, b10, b01 and <(c.w)^2>); where a
-    closure has no physical root it raises, or gives NaN with missing="nan".
+    method="linear" is the paper's route, eqs. (93)-(96): r_inf^(0) of eq. (93) neglecting the
+    correlations, then x_inf^(0) of eq. (94) and <cos^2 theta>_inf of eq. (96).
+    method="exact" is the physical fixed point of the full eqs. (88) = (92) = 0 (the root
+    continuous with r = 1, x = 0 at eps_n = 1, eps_t = -1), found by Newton from the linear
+    root.  Both are evaluated in scaled variables (P = r eta_t^2, Q = eta_t^2/r), so the smooth
+    limit eps_t -> 1 keeps its digits down to one_minus_eps_t = 1e-300.  Smooth spheres,
+    eps_t = 1 exactly, have no steady r: there r = inf, x = 0, cos2 = 1/3 (the paper's isolated
+    point; the limit eps_t -> 1 is `smooth_limit`).
+
+    method="sonine" (beyond the paper) solves the Sonine closure of the given `level`
+    (`roughgas.sonine.steady_state`), which adds the fourth cumulants a20, a02, a11, the
+    correlation coefficients a00 (and b10, b01 at level 3) and <(c.w)^2>.
+
+    Parameters
+    ----------
+    eps_n : float or array_like
+        Normal coefficient of restitution, in [0, 1] (1 elastic).
+    eps_t : float or array_like or None
+        Tangential coefficient of restitution, in [-1, 1] (1 smooth, -1 perfectly rough);
+        None to give `one_minus_eps_t` instead.
+    q : float or array_like
+        Reduced moment of inertia, q > 0 with I = q m a^2 (2/5 for homogeneous spheres).
+        eps_n, eps_t and q broadcast against each other (numpy rules); the results have the
+        broadcast shape (numpy scalars for a single point).
+    method : {"linear", "exact", "sonine"}, default "linear"
+        The paper's linear route, the exact fixed point, or a Sonine closure.
+    coefficients : {"derived", "paper"}, default "derived"
+        The coefficients A..B1 as derived (time tau = omega_E t) or as printed in the paper
+        (time tau' = (4/3) omega_E t); rates and times are per unit of that time.
+        method="sonine" takes only "derived".
+    one_minus_eps_t : float or array_like, optional
+        1 - eps_t, in [0, 2], given with eps_t=None: exact below 1 - eps_t = 1e-16, where eps_t
+        itself rounds to 1.
+        Not with method="sonine".
+    level : {1, 2, 3}, optional
+        The Sonine closure; required with method="sonine", ignored otherwise.
+    missing : {"raise", "nan"}, default "raise"
+        With method="sonine": where a closure has no physical root, raise ValueError, or give
+        NaN (with ``physical`` False).  Ignored otherwise.
+
+    Returns
+    -------
+    SteadyState or roughgas.sonine.SonineSteady
+        ``r``, ``log_r``, ``x`` and ``cos2`` as arrays of the broadcast shape (numpy scalars
+        for a single point); a `roughgas.sonine.SonineSteady` for method="sonine".
+
+    Raises
+    ------
+    ValueError
+        If `method`, `coefficients`, `level` or `missing` is not one of its choices; if
+        method="sonine" is given coefficients="paper", one_minus_eps_t, no level, or a point
+        with eps_t = 1, or (with missing="raise") a point without a physical root;
+        naming the parameter and its range where eps_n, eps_t, one_minus_eps_t or q is out of
+        range, or the shapes where they do not broadcast.
+    RuntimeError
+        If the Newton iteration of method="exact" does not converge at some point.
+
+    See Also
+    --------
+    smooth_limit : The limit eps_t -> 1 of <cos^2 theta>_inf - 1/3, eq. (20).
+    relaxation : The approach to the steady state, eqs. (97)-(98).
+
+    Examples
+    --------
+    >>> from roughgas import theory
+    >>> ss = theory.steady_state(0.9, 0.5, 0.4)
+    >>> round(float(ss.r), 4), round(float(ss.x), 5), round(float(ss.cos2), 4)
+    (0.3426, -0.00306, 0.3297)
+    >>> round(float(theory.steady_state(0.9, 0.5, 0.4, method="exact").cos2), 4)
+    0.3296
+    >>> theory.steady_state(0.9, [-0.5, 0.0, 0.5], 0.4).cos2.round(4).tolist()
+    [0.3315, 0.3271, 0.3297]
+    >>> smooth = theory.steady_state(0.9, 1.0, 0.4)
+    >>> float(smooth.r), round(float(smooth.cos2), 4)
+    (inf, 0.3333)
+    >>> near = theory.steady_state(0.9, None, 0.4, one_minus_eps_t=1e-200)
+    >>> round(float(near.log_r), 2), round(float(near.cos2), 4)
+    (920.96, 0.3272)
     """
     _choice("method", method, _METHODS)
     if method == "sonine":
@@ -136,7 +321,45 @@ def steady_state(
 
 
 def smooth_limit(eps_n, *, method="linear"):
-    """K0 = lim_{eps_t -> 1} <cos^2 theta>_inf - 1/3: eq. (20), or that limit of the exact fixed point."""
+    """Compute K0, the limit eps_t -> 1 of <cos^2 theta>_inf - 1/3, eq. (20).
+
+    method="linear" is eq. (20), K0 = -(3/8)(1 - eps_n)/(7 - eps_n), the limit of the paper's
+    linear route, eq. (96); method="exact" is the same limit of the exact fixed point of
+    eqs. (88) = (92) = 0.  The limit is independent of q.  At eps_t = 1 itself
+    <cos^2 theta>_inf = 1/3: even the smallest roughness induces finite correlations.
+
+    Parameters
+    ----------
+    eps_n : float or array_like
+        Normal coefficient of restitution, in [0, 1]; the result has its shape.
+    method : {"linear", "exact"}, default "linear"
+        The limit of eq. (96) (that is eq. (20)) or of the exact fixed point.  ("sonine" is
+        accepted too and gives the exact limit.)
+
+    Returns
+    -------
+    numpy.ndarray
+        K0 of the shape of `eps_n` (a numpy scalar for a scalar `eps_n`); 0 at eps_n = 1.
+
+    Raises
+    ------
+    ValueError
+        If `method` is not one of its choices, or eps_n is outside [0, 1] or not finite.
+
+    See Also
+    --------
+    steady_state : The steady state at eps_t < 1.
+
+    Examples
+    --------
+    >>> from roughgas import theory
+    >>> round(float(theory.smooth_limit(0.9)), 6)
+    -0.006148
+    >>> round(float(theory.smooth_limit(0.9, method="exact")), 6)
+    -0.006132
+    >>> theory.smooth_limit([0.5, 0.9]).round(4).tolist()
+    [-0.0288, -0.0061]
+    """
     _choice("method", method, _METHODS)
     en = parameters.check(eps_n, 0.0, 1.0).eps_n
     fn = generated.smooth_limit_K0 if method == "linear" else generated.smooth_limit_K0_exact
@@ -145,6 +368,41 @@ def smooth_limit(eps_n, *, method="linear"):
 
 @dataclass(frozen=True)
 class Relaxation(_Result):
+    """The Riccati relaxation of x, eqs. (97)-(98): a0, a1, a2, tau_rel and x_inf.
+
+    Returned by `relaxation`.  Arrays of the broadcast parameter shape (numpy scalars for a
+    single point), read as attributes or as keys.
+
+    Parameters
+    ----------
+    a0 : numpy.ndarray
+        The constant a0 of dx/dtau = -a0 - a1 x - a2 x^2, eq. (97a).
+    a1 : numpy.ndarray
+        The linear coefficient a1 of eq. (97a).
+    a2 : numpy.ndarray
+        The quadratic coefficient a2 = (C - B r_inf)/2 of eq. (97a).
+    tau_rel : numpy.ndarray
+        The relaxation time 2/sqrt(a1^2 - 4 a0 a2) of the tanh(tau/tau_rel + phi) of eq. (98),
+        in the time unit of the coefficients.
+    x_inf : numpy.ndarray
+        The stable root of a0 + a1 x + a2 x^2 = 0.
+    log_r_inf : numpy.ndarray
+        The logarithm of r_inf^(0) of eq. (93), at which eq. (97a) is evaluated.
+
+    See Also
+    --------
+    relaxation : The function that computes it.
+
+    Examples
+    --------
+    >>> from roughgas import theory
+    >>> rel = theory.relaxation(0.9, 0.5, 0.4)
+    >>> rel.keys()
+    ['a0', 'a1', 'a2', 'tau_rel', 'x_inf', 'log_r_inf']
+    >>> round(float(rel["tau_rel"]), 4)
+    2.2786
+    """
+
     a0: np.ndarray
     a1: np.ndarray
     a2: np.ndarray
@@ -154,11 +412,60 @@ class Relaxation(_Result):
 
 
 def relaxation(eps_n, eps_t, q, *, coefficients="derived", one_minus_eps_t=None):
-    """a0, a1, a2 of eq. (97a) at r = r_inf^(0), and the relaxation time of the solution eq. (98).
+    """Compute a0, a1, a2 of eq. (97a) and the relaxation time of eq. (98).
 
-    The printed (rel_time), (1/2) sqrt(a1^2 - 4 a0 a2), is a typo: eq. (98) solves eq. (97) with
-    tau_rel = 2/sqrt(a1^2 - 4 a0 a2) (reports/comparison.md, eq:98 and eq:rel_time).  Where
-    a0 a2 > 0 the tanh of eq. (98) becomes a coth; tau_rel and x_inf are the same.
+    With r fixed at r_inf^(0) of eq. (93), eq. (92) becomes the Riccati equation (97),
+    dx/dtau = -a0 - a1 x - a2 x^2, with a0, a1, a2 of eq. (97a); eq. (98) is its solution.
+    The printed eq. (rel_time), tau_rel = (1/2) sqrt(a1^2 - 4 a0 a2), is a typo: eq. (98)
+    solves eq. (97) with tau_rel = 2/sqrt(a1^2 - 4 a0 a2) (reports/comparison.md, eq:98 and
+    eq:rel_time), which is what is returned.  Where a0 a2 > 0 the tanh of eq. (98) becomes a
+    coth; tau_rel and x_inf are the same.
+
+    Parameters
+    ----------
+    eps_n : float or array_like
+        Normal coefficient of restitution, in [0, 1] (1 elastic).
+    eps_t : float or array_like or None
+        Tangential coefficient of restitution, in [-1, 1) (1 smooth, -1 perfectly rough);
+        None to give `one_minus_eps_t` instead.
+    q : float or array_like
+        Reduced moment of inertia, q > 0 with I = q m a^2 (2/5 for homogeneous spheres).
+        eps_n, eps_t and q broadcast against each other (numpy rules); the results have the
+        broadcast shape (numpy scalars for a single point).
+    coefficients : {"derived", "paper"}, default "derived"
+        The coefficients A..B1 as derived (time tau = omega_E t) or as printed in the paper
+        (time tau' = (4/3) omega_E t); rates and times are per unit of that time.
+    one_minus_eps_t : float or array_like, optional
+        1 - eps_t, in (0, 2], given with eps_t=None: exact below 1 - eps_t = 1e-16, where eps_t
+        itself rounds to 1.
+
+    Returns
+    -------
+    Relaxation
+        ``a0``, ``a1``, ``a2``, ``tau_rel``, ``x_inf`` and ``log_r_inf``, arrays of the
+        broadcast shape (numpy scalars for a single point).
+
+    Raises
+    ------
+    ValueError
+        If any point has eps_t = 1 (smooth spheres have no steady state), or `coefficients`
+        is not one of its choices;
+        naming the parameter and its range where eps_n, eps_t, one_minus_eps_t or q is out of
+        range, or the shapes where they do not broadcast.
+
+    See Also
+    --------
+    relaxation_rates : The decay rates of the full linearised eqs. (88), (92).
+    evolve : The full time evolution.
+
+    Examples
+    --------
+    >>> from roughgas import theory
+    >>> rel = theory.relaxation(0.9, 0.5, 0.4)
+    >>> round(float(rel.tau_rel), 4), round(float(rel.x_inf), 5)
+    (2.2786, -0.00306)
+    >>> round(float(rel.a0), 5), round(float(rel.a1), 4), round(float(rel.a2), 4)
+    (0.00269, 0.8783, 0.0949)
     """
     c, le, smooth, p = _scaled(eps_n, eps_t, q, coefficients, one_minus_eps_t, with_parameters=True)
     if np.any(smooth):
@@ -182,6 +489,34 @@ def relaxation(eps_n, eps_t, q, *, coefficients="derived", one_minus_eps_t=None)
 
 @dataclass(frozen=True)
 class RelaxationRates(_Result):
+    """Decay rates of small deviations from the exact fixed point of eqs. (88), (92).
+
+    Returned by `relaxation_rates`.  Arrays of the broadcast parameter shape (numpy scalars
+    for a single point), read as attributes or as keys.
+
+    Parameters
+    ----------
+    slow : numpy.ndarray
+        The smaller decay rate, per unit of tau; ln r relaxes mostly with it.
+    fast : numpy.ndarray
+        The larger decay rate, per unit of tau; x and <cos^2 theta> relax mostly with it.
+    log_r_inf : numpy.ndarray
+        The logarithm of r_inf at the exact fixed point.
+    x_inf : numpy.ndarray
+        The correlation x_inf of eq. (89) at the exact fixed point.
+
+    See Also
+    --------
+    relaxation_rates : The function that computes it.
+
+    Examples
+    --------
+    >>> from roughgas import theory
+    >>> rates = theory.relaxation_rates(0.9, [0.0, 0.5], 0.4)
+    >>> rates.slow.round(4).tolist(), rates.fast.round(4).tolist()
+    ([0.1567, 0.0553], [0.8748, 0.8784])
+    """
+
     slow: np.ndarray  # smaller decay rate (per unit tau) of the linearised eqs. (88), (92)
     fast: np.ndarray  # larger decay rate
     log_r_inf: np.ndarray
@@ -189,12 +524,54 @@ class RelaxationRates(_Result):
 
 
 def relaxation_rates(eps_n, eps_t, q, *, coefficients="derived"):
-    """Decay rates of small deviations from the exact fixed point, eqs. (88) and (92).
+    """Compute the decay rates of small deviations from the exact fixed point of eqs. (88), (92).
 
-    The eigenvalues -slow, -fast of the Jacobian of (d ln r/dtau, dx/dtau) in (ln r, x) at the
-    fixed point (central differences of the generated rates).  Near the fixed point ln r and x
-    relax as combinations of exp(-slow tau) and exp(-fast tau): r mostly with the slow rate,
-    x (and cos2) mostly with the fast one.  A complex pair gives its real part twice.
+    The rates are minus the eigenvalues -slow, -fast of the Jacobian of (d ln r/dtau, dx/dtau),
+    eqs. (88) and (92), in (ln r, x) at the exact fixed point (`steady_state` with
+    method="exact"), by central differences of the generated rates.  Near the fixed point ln r
+    and x relax as combinations of exp(-slow tau) and exp(-fast tau): r mostly with the slow
+    rate, x (and <cos^2 theta>) mostly with the fast one.  A complex pair gives its real part
+    twice.  Beyond the paper, which approximates r by r_inf (`relaxation`).
+
+    Parameters
+    ----------
+    eps_n : float or array_like
+        Normal coefficient of restitution, in [0, 1] (1 elastic).
+    eps_t : float or array_like
+        Tangential coefficient of restitution, in [-1, 1) (1 smooth, -1 perfectly rough).
+    q : float or array_like
+        Reduced moment of inertia, q > 0 with I = q m a^2 (2/5 for homogeneous spheres).
+        eps_n, eps_t and q broadcast against each other (numpy rules); the results have the
+        broadcast shape (numpy scalars for a single point).
+    coefficients : {"derived", "paper"}, default "derived"
+        The coefficients A..B1 as derived (time tau = omega_E t) or as printed in the paper
+        (time tau' = (4/3) omega_E t); rates and times are per unit of that time.
+
+    Returns
+    -------
+    RelaxationRates
+        ``slow``, ``fast`` (per unit of tau), ``log_r_inf`` and ``x_inf``, arrays of the
+        broadcast shape (numpy scalars for a single point).
+
+    Raises
+    ------
+    ValueError
+        If any point has eps_t = 1 (smooth spheres have no steady state), or `coefficients`
+        is not one of its choices; naming the parameter and its range where eps_n, eps_t or q
+        is out of range, or the shapes where they do not broadcast.
+    RuntimeError
+        If the Newton iteration for the exact fixed point does not converge.
+
+    See Also
+    --------
+    relaxation : The paper's relaxation time of x at fixed r, eq. (98).
+
+    Examples
+    --------
+    >>> from roughgas import theory
+    >>> rates = theory.relaxation_rates(0.9, 0.5, 0.4)
+    >>> round(float(rates.slow), 4), round(float(rates.fast), 4)
+    (0.0553, 0.8784)
     """
     c, le, smooth = _scaled(eps_n, eps_t, q, coefficients, None)
     if np.any(smooth):
@@ -224,6 +601,51 @@ def relaxation_rates(eps_n, eps_t, q, *, coefficients="derived"):
 
 @dataclass(frozen=True)
 class Evolution(_Result):
+    """The time evolution of T, R, r and <cos^2 theta> by eqs. (12) and (14).
+
+    Returned by `evolve`.  Every array has one value per requested tau, in the order requested;
+    the values are read as attributes or as keys.
+
+    Parameters
+    ----------
+    tau : numpy.ndarray
+        The requested times, a 1-d array, in the unit given by `time_unit`.
+    T : numpy.ndarray
+        The translational temperature T/T(0).
+    R : numpy.ndarray or None
+        The rotational temperature R/R(0); None for a spin-free start r0 = 0.
+    R_over_T0 : numpy.ndarray
+        The rotational temperature R/T(0).
+    r : numpy.ndarray
+        The temperature ratio r = R/T.
+    cos2 : numpy.ndarray
+        The correlation <cos^2 theta> = 1/3 + (6/5) x, eq. (89).
+    x : numpy.ndarray
+        The correlation x = b T R/(q m^2 a^2) of eq. (89).
+    log_T : numpy.ndarray
+        The logarithm ln(T/T(0)), finite where T underflows.
+    log_R_over_T0 : numpy.ndarray
+        The logarithm ln(R/T(0)).
+    nfev : int
+        The number of right-hand-side evaluations of the solver.
+    time_unit : str
+        The time unit of `tau`: "tau = omega_E t" for the derived coefficients,
+        "tau' = (4/3) omega_E t (printed coefficients)" for the printed ones.
+
+    See Also
+    --------
+    evolve : The function that computes it.
+
+    Examples
+    --------
+    >>> from roughgas import theory
+    >>> ev = theory.evolve(0.9, 1.0, 0.4, r0=1.0, cos2_0=0.5, tau=[0.0, 10.0, 100.0])
+    >>> ev.R.tolist(), ev.cos2.round(4).tolist()
+    ([1.0, 1.0, 1.0], [0.5, 0.3333, 0.3333])
+    >>> round(float(ev.log_T[-1]), 3)
+    -6.333
+    """
+
     tau: np.ndarray
     T: np.ndarray  # T / T(0)
     R: np.ndarray | None  # R / R(0); None for a spin-free start r0 = 0
@@ -260,12 +682,89 @@ def evolve(
     method="LSODA",
     level=None,
 ):
-    """T/T(0), R/R(0), r and <cos^2 theta> at the requested tau, eqs. (12) and (14) (as (88), (92)).
+    """Integrate T, R, r and <cos^2 theta> in time by eqs. (12) and (14), as (88) and (92).
 
-    Integrates y = (ln T/T(0), ln r, x) with scipy's solve_ivp, so nothing underflows.
-    correlations=False is the uncorrelated theory, b = x = 0 (Fig. 9).  r0 = 0 (omega = 0) starts
-    on the regular branch of eq. (92): x(0+) = -C0/(20 B), r ~ B tau; cos2_0 is then irrelevant.
-    level=1, 2 or 3 integrates a Sonine closure instead (roughgas/sonine.py; needs r0 > 0).
+    The evolution equations (12) for T and R and (14) for the correlation b, integrated in the
+    variables y = (ln T/T(0), ln r, x) of eqs. (88), (89) and (92) with scipy's ``solve_ivp``,
+    so that nothing underflows.  correlations=False is the uncorrelated theory, b = x = 0
+    (Fig. 9).  r0 = 0 (no spin) starts on the regular branch of eq. (92): x(0+) = -C0/(20 B),
+    r ~ B tau, and cos2_0 is then irrelevant.  level=1, 2 or 3 integrates a Sonine closure
+    instead (`roughgas.sonine.evolve`, beyond the paper).  Smooth spheres, eps_t = 1, are
+    allowed with r0 > 0: R stays constant and <cos^2 theta> relaxes to 1/3.
+
+    Parameters
+    ----------
+    eps_n : float
+        Normal coefficient of restitution, in [0, 1] (1 elastic); a single point.
+    eps_t : float or None
+        Tangential coefficient of restitution, in [-1, 1] (1 smooth, -1 perfectly rough), a
+        single point; None to give `one_minus_eps_t` instead.
+    q : float
+        Reduced moment of inertia, q > 0 with I = q m a^2 (2/5 for homogeneous spheres).
+    r0 : float
+        The initial temperature ratio R(0)/T(0), finite and >= 0 (> 0 with `level`).
+    cos2_0 : float, default 1/3
+        The initial <cos^2 theta>, in [0, 1] (1/3: uncorrelated).
+    tau : float or array_like
+        The output times, finite and >= 0, a scalar or 1-d array in any order, in units of the
+        Enskog collision frequency: tau = omega_E t (tau' = (4/3) omega_E t with
+        coefficients="paper").
+    correlations : bool, default True
+        False: the uncorrelated theory, x = 0 throughout (cos2_0 is then ignored).
+    coefficients : {"derived", "paper"}, default "derived"
+        The coefficients A..B1 as derived (time tau = omega_E t) or as printed in the paper
+        (time tau' = (4/3) omega_E t); rates and times are per unit of that time.
+    one_minus_eps_t : float or array_like, optional
+        1 - eps_t, in [0, 2], given with eps_t=None: exact below 1 - eps_t = 1e-16, where eps_t
+        itself rounds to 1.
+    rtol : float, default 1e-9
+        The relative tolerance of ``solve_ivp``.
+    atol : float, default 1e-12
+        The absolute tolerance of ``solve_ivp``.
+    method : str, default "LSODA"
+        The integrator of ``solve_ivp``.
+    level : {1, 2, 3}, optional
+        Integrate this Sonine closure instead; then only eps_n, eps_t, q, r0, cos2_0, tau,
+        rtol and atol are used (LSODA, derived coefficients).
+
+    Returns
+    -------
+    Evolution or roughgas.sonine.SonineEvolution
+        One value per requested tau, in the order requested; a
+        `roughgas.sonine.SonineEvolution` with `level`.
+
+    Raises
+    ------
+    ValueError
+        If eps_n, eps_t or q is not a single point, r0 is negative or not finite, cos2_0 is
+        outside [0, 1], tau is not a finite non-negative scalar or 1-d array, r0 = 0 with
+        eps_t = 1 (smooth spheres never spin up), or `coefficients` is not one of its choices;
+        with `level`, if level is not 1, 2 or 3, r0 is not > 0 or tau is invalid (cos2_0 is
+        then not checked); naming the parameter and its range where eps_n, eps_t,
+        one_minus_eps_t or q is out of range.
+    TypeError
+        With `level`, if eps_n, eps_t or q is not a single point.
+    RuntimeError
+        If ``solve_ivp`` fails.
+
+    See Also
+    --------
+    steady_state : Where the evolution ends.
+    relaxation : The paper's approximate relaxation of x, eq. (98).
+
+    Examples
+    --------
+    >>> from roughgas import theory
+    >>> ev = theory.evolve(0.9, 0.5, 0.4, r0=1.0, tau=[0.0, 10.0, 100.0])
+    >>> ev.r.round(4).tolist()
+    [1.0, 0.6898, 0.3429]
+    >>> ev.cos2.round(4).tolist()
+    [0.3333, 0.3319, 0.3297]
+    >>> ev.time_unit
+    'tau = omega_E t'
+    >>> spin_free = theory.evolve(0.9, 0.5, 0.4, r0=0.0, tau=[1.0, 10.0])
+    >>> spin_free.r.round(4).tolist(), spin_free.R is None
+    ([0.0166, 0.1357], True)
     """
     if level is not None:
         return sonine.evolve(
