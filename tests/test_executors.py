@@ -100,8 +100,12 @@ def test_an_interrupted_run_keeps_its_finished_steps(kill_serial, tmp_path, mode
         f"{EXECUTOR_CODE[mode]}\n"
         "runner.run(sc, sys.argv[1], progress=False, executor=ex, threads=threads)\n"
     )
-    proc = subprocess.Popen([sys.executable, "-c", code, str(tmp_path)], cwd=ROOT, start_new_session=True,
-                            stderr=subprocess.DEVNULL)  # fmt: skip
+    proc = subprocess.Popen(
+        [sys.executable, "-c", code, str(tmp_path)],
+        cwd=ROOT,
+        start_new_session=True,
+        stderr=subprocess.DEVNULL,
+    )
     steps = tmp_path / "steps"
     deadline = time.time() + 180
     while time.time() < deadline and proc.poll() is None and len(list(steps.glob("*.json"))) < 1:
