@@ -2,8 +2,10 @@
 
 Plain numpy functions that broadcast, CSE over all outputs of a function into numbered
 temporaries, sympy's codegen rewriting for the evaluation forms (small integer powers as
-products, sqrt(1 + u^2) as hypot), a header naming the command (no timestamps, no hashes), and
-an emitted __init__.py with the export list.  Expressions with a free symbol that is not a
+products, sqrt(1 + u^2) as hypot), a header naming the command (no timestamps, no hashes),
+numpydoc docstrings (summary, extended summary with the paper equation, Parameters, Returns,
+See Also) built from the spec's tables, module docstrings, and an emitted __init__.py with an
+index of the functions and the export list.  Expressions with a free symbol that is not a
 declared argument are refused; only two-branch Piecewise expressions are allowed.  Rendering
 happens fully in memory; files are then written to temporaries and renamed.  generated/ is
 stale exactly when its bytes differ from a fresh rendering.
@@ -11,6 +13,7 @@ stale exactly when its bytes differ from a fresh rendering.
 
 import os
 import tempfile
+import textwrap
 from pathlib import Path
 
 import sympy as sp
@@ -21,6 +24,8 @@ from sympy.printing.numpy import NumPyPrinter
 from . import spec as spec_mod
 
 COMMAND = "python -m derivation emit (make regenerate)"
+WIDTH = 100  # columns of an emitted docstring line, indentation included
+RETURN_TYPE = "dict of str to float or ndarray"
 
 
 class EmitError(ValueError):
@@ -73,11 +78,22 @@ class _Printer(NumPyPrinter):
         return f"numpy.where({self._print(cond)}, {self._print(a)}, {self._print(b)})"
 
 
+def _indent_doc(doc, indent="    "):
+    """A docstring as source lines: one line stays on the quotes' line, several get their own."""
+    if '"""' in doc or "\\" in doc:
+        raise EmitError('a docstring may contain neither """ nor a backslash')
+    if "\n" not in doc:
+        return [f'{indent}"""{doc}"""']
+    first, *rest = doc.split("\n")
+    return [f'{indent}"""{first}', *[f"{indent}{line}" if line else "" for line in rest], f'{indent}"""']
+
+
 def emit_function(name, args, outputs, doc, prelude=None):
     """Source of one numpy function returning a dict {output name: array}.
 
-    args: sympy symbols in order; outputs: {key: expr}; prelude: {symbol: expr in args} computed
-    first.  Every free symbol must be an argument or a prelude symbol.
+    args: sympy symbols in order; outputs: {key: expr}; doc: the docstring (several lines are
+    indented into the body); prelude: {symbol: expr in args} computed first.  Every free symbol
+    must be an argument or a prelude symbol.
     """
     prelude = prelude or {}
     for sym, expr in prelude.items():
@@ -95,7 +111,7 @@ def emit_function(name, args, outputs, doc, prelude=None):
     def code(e):
         return pr.doprint(rewrite(e))
 
-    lines = [f"def {name}({', '.join(map(str, args))}):", f'    """{doc}"""']
+    lines = [f"def {name}({', '.join(map(str, args))}):", *_indent_doc(doc)]
     lines += [f"    {s} = {code(e)}" for s, e in prelude.items()]
     lines += [f"    {t} = {code(e)}" for t, e in temps]
     lines.append("    return {")
@@ -111,40 +127,146 @@ def _header():
     )
 
 
-def _doc(spec):
-    return f"{spec.doc} Paper: {spec.equation}."
+_OPERATORS = frozenset({"-", "+", "=", "->", "~", "<", ">", "<=", ">="})
+_GLUE = "\N{NO-BREAK SPACE}"  # textwrap breaks at ASCII whitespace only
+
+
+def _wrap(text, indent=0, hang=None, margin=4):
+    """text filled to WIDTH columns: the first line indented by indent, the others by hang
+    (default indent); margin is the indentation the docstring itself gets in the file.  Lines
+    never break next to a binary operator, so "B/r - C" stays on one line (and no line starts
+    with "- ", which would read as a list marker), nor after "eq." or "eqs."."""
+    hang = indent if hang is None else hang
+    words, glued = text.split(" "), []
+    for i, word in enumerate(words):
+        if glued and (word in _OPERATORS or words[i - 1] in _OPERATORS or words[i - 1] in ("eq.", "eqs.")):
+            glued[-1] += _GLUE + word
+        else:
+            glued.append(word)
+    lines = textwrap.wrap(
+        " ".join(glued),
+        WIDTH - margin,
+        initial_indent=" " * indent,
+        subsequent_indent=" " * hang,
+        break_long_words=False,
+        break_on_hyphens=False,
+    )
+    return [line.replace(_GLUE, " ") for line in lines]
+
+
+def _check_summary(name, summary):
+    """numpydoc's summary rules (SS01-SS06) and one line within WIDTH, checked when emitting."""
+    first = summary.split(" ")[0]
+    if (
+        not summary
+        or "\n" in summary
+        or summary != summary.strip()
+        or not summary.endswith(".")
+        or not summary[0].isupper()
+        or (len(first) > 1 and first.endswith("s") and not first.endswith("ss"))
+        or len(summary) + 7 > WIDTH
+    ):
+        raise EmitError(
+            f"{name}: the summary must be one line of at most {WIDTH - 7} characters, start with a capital"
+            f" letter and a verb in the infinitive (not ending in s), and end with a period: {summary!r}"
+        )
+
+
+def _describe(name, what, key, table, fallback=None):
+    """The description of an argument or output; numpydoc's PR08, PR09 checked for arguments."""
+    desc = table.get(key) or (fallback or {}).get(key)
+    if not desc:
+        raise EmitError(f"{name}: {what} {key!r} has no description in derivation/spec.py")
+    if not desc.endswith(".") or (what == "argument" and desc[0].isalpha() and not desc[0].isupper()):
+        raise EmitError(
+            f"{name}: the description of {what} {key!r} must end with a period"
+            + (" and start with a capital or a non-letter" if what == "argument" else "")
+        )
+    return desc
+
+
+def docstring(spec, outputs, specs):
+    """The numpydoc docstring of an emitted function (unindented, without quotes).
+
+    Summary and extended summary (with the paper equation) from the Spec; Parameters from
+    spec.ARGUMENTS; Returns from Spec.returns, spec.OUTPUTS or spec.ARGUMENTS, in that order;
+    See Also from Spec.see_also, each described by that function's summary.
+    """
+    _check_summary(spec.name, spec.summary)
+    summaries = {s.name: s.summary for s in specs}
+    paper = f"Paper: {spec.equation}.".replace(" ", _GLUE)  # on one line
+    lines = [spec.summary, "", *_wrap(f"{spec.doc} {paper}"), "", "Parameters", "----------"]
+    for arg in map(str, spec.args):
+        lines.append(f"{arg} : {spec_mod.ARGUMENT_TYPE}")
+        lines += _wrap(_describe(spec.name, "argument", arg, spec_mod.ARGUMENTS), 4)
+    lines += ["", "Returns", "-------", RETURN_TYPE]
+    lines += _wrap("The outputs by name, each broadcast to the shape of the arguments:", 4)
+    lines.append("")
+    for key in outputs:
+        desc = _describe(spec.name, "output", key, {**spec_mod.OUTPUTS, **spec.returns}, spec_mod.ARGUMENTS)
+        lines += _wrap(f'- ``"{key}"``: {desc}', 4, 6)
+    if spec.see_also:
+        lines += ["", "See Also", "--------"]
+        for other in spec.see_also:
+            if other not in summaries or other == spec.name:
+                raise EmitError(f"{spec.name}: See Also names {other!r}, not another emitted function")
+            lines += _wrap(f"{other} : {summaries[other]}", 0, 4)
+    return "\n".join(lines)
+
+
+def _module_doc(summary, paragraphs):
+    """A module docstring: the summary line, then wrapped paragraphs (lists kept as given)."""
+    lines = [summary]
+    for par in paragraphs:
+        lines.append("")
+        if isinstance(par, list):
+            lines += par
+        else:
+            lines += _wrap(par, margin=0)
+    return '"""' + "\n".join(lines) + '\n"""\n'
+
+
+FROM_SPEC = (
+    "Emitted from derivation/spec.py by derivation/emit.py.  Import the functions from the package:"
+    " generated.<name>."
+)
 
 
 def module_source(specs, module):
-    parts = [
-        emit_function(s.name, list(s.args), s.outputs(), _doc(s), s.prelude)
-        for s in specs
-        if s.module == module
-    ]
-    return _header() + "\nimport numpy\n\n\n" + "\n\n".join(parts)
+    summary, extended = spec_mod.MODULES[module]
+    names = [s.name for s in specs if s.module == module]
+    parts = []
+    for s in specs:
+        if s.module == module:
+            outputs = s.outputs()
+            parts.append(
+                emit_function(s.name, list(s.args), outputs, docstring(s, outputs, specs), s.prelude)
+            )
+    doc = _module_doc(summary, [extended, FROM_SPEC, f"Functions: {', '.join(names)}."])
+    return _header() + "\n" + doc + "\nimport numpy\n\n\n" + "\n\n".join(parts)
 
 
 def init_source(specs, constants):
     """generated/__init__.py: the index of every emitted function, the export list, the constants."""
-    width = max(len(s.name) for s in specs)
-    index = "\n".join(f"    {s.name:<{width}}  {s.equation}" for s in specs)
-    lines = [
-        _header(),
-        '"""Generated formulas of the rough-sphere theory (numpy only; importable without sympy).',
-        "",
-        "Formula kernels emitted from derivation/spec.py: they take eta's, exact complements or",
-        "coefficient values and do not validate their inputs.  The validated public API is",
-        "roughgas.theory (coefficients, steady_state, relaxation, evolve) and roughgas.parameters.",
-        "",
-        index,
-        '"""',
-        "",
-    ]
-    for module in sorted({s.module for s in specs}):
+    summary, extended = spec_mod.PACKAGE
+    paragraphs = [extended, "The functions by module, each with the paper equations it evaluates:"]
+    modules = sorted({s.module for s in specs})
+    for module in modules:
+        paragraphs.append(f"``generated.{module}``: {spec_mod.MODULES[module][0]}")
+        index = [f"- :func:`{s.name}`, {s.equation}: {s.summary}" for s in specs if s.module == module]
+        paragraphs.append([line for entry in index for line in _wrap(entry, 0, 2, margin=0)])
+    # the constants are described here only: autodoc would document one with a "#:" comment, and
+    # numpydoc would then validate the docstring of its type (tuple)
+    consts = [f"Constant ``{k}``: {spec_mod.CONSTANT_DOCS[k]}" for k in constants]
+    paragraphs.append([line for entry in consts for line in _wrap(entry, margin=0)])
+    lines = [_header(), _module_doc(summary, paragraphs)]
+    for module in modules:
         names = [s.name for s in specs if s.module == module]
         lines += [f"from .{module} import (", *[f"    {n}," for n in names], ")"]
     lines.append("")
-    lines += [f"{k} = {v!r}" for k, v in constants.items()]
+    for k, v in constants.items():
+        lines += [f"# {line}" for line in _wrap(spec_mod.CONSTANT_DOCS[k], margin=2)]
+        lines.append(f"{k} = {v!r}")
     names = sorted([s.name for s in specs] + list(constants))
     lines += ["", "__all__ = [", *[f'    "{n}",' for n in names], "]"]
     return "\n".join(lines) + "\n"

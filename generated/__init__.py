@@ -3,40 +3,81 @@
 
 """Generated formulas of the rough-sphere theory (numpy only; importable without sympy).
 
-Formula kernels emitted from derivation/spec.py: they take eta's, exact complements or
-coefficient values and do not validate their inputs.  The validated public API is
-roughgas.theory (coefficients, steady_state, relaxation, evolve) and roughgas.parameters.
+Formula kernels emitted from derivation/spec.py: they take eta's, exact complements or coefficient
+values and do not validate their inputs.  The validated public API is roughgas.theory (coefficients,
+steady_state, relaxation, evolve) and roughgas.parameters.  Every function broadcasts over its
+arguments (floats or numpy arrays) and returns a dict of its outputs by name.
 
-    coefficients_eta        eqs. (13), (15)-(18)
-    log_rates               eq. (12)
-    rhs_rx                  eqs. (88), (92)
-    r_inf_linear            eq. (93)
-    x_inf_linear            eqs. (94)-(95)
-    cos2_of_x               eqs. (11), (89), (96)
-    x_of_cos2               eq. (89)
-    riccati                 eqs. (97), (97a)
-    riccati_solution        eqs. (98), (rel_time)
-    x_regular_start         eq. (92)
-    smooth_limit_K0         eq. (20)
-    smooth_limit_K0_exact   eqs. (20), (88), (92)
-    etas                    eq. (def_etaeta)
-    eta_forms               eq. (def_etaeta)
-    coefficient_forms       eqs. (13), (15)-(18)
-    two_c_minus_a           eqs. (13), (97a)
-    a2_on_root              eqs. (95), (97a)
-    unscaled                eqs. (13), (15)-(18)
-    scale_b_type            eqs. (13), (15)-(18)
-    scaled_rates            eqs. (12), (88), (92)
-    x_inf_scaled            eq. (94)
-    riccati_scaled          eq. (97a)
-    x_start_scaled          eq. (92)
-    u_scaled                eq. (93)
-    sonine1_rates           eq. (3) with the Sonine ansatz
-    sonine2_rates           eq. (3) with the Sonine ansatz
-    sonine3_rates           eq. (3) with the Sonine ansatz
-    sonine_moments          eqs. (4), (11) with the Sonine ansatz
-    sonine1_a02_self_rate   eq. (3) with the Sonine ansatz
-    paper_coefficients_eta  eqs. (13), (15)-(18)
+The functions by module, each with the paper equations it evaluates:
+
+``generated.formulas``: Formula kernels of the paper's theory, derived again from the collision
+rule.
+
+- :func:`coefficients_eta`, eqs. (13), (15)-(18): Evaluate the derived coefficients A, B, C, A0, B0,
+  C0, A1, B1.
+- :func:`log_rates`, eq. (12): Compute the logarithmic rates of the translational and rotational
+  temperatures.
+- :func:`rhs_rx`, eqs. (88), (92): Compute the right-hand sides dr/dtau and dx/dtau of the closed
+  (r, x) system.
+- :func:`r_inf_linear`, eq. (93): Compute the steady temperature ratio r_inf^(0) of the linear
+  theory.
+- :func:`x_inf_linear`, eqs. (94)-(95): Compute the steady correlation x_inf^(0) of the linear
+  theory at r = r_inf^(0).
+- :func:`cos2_of_x`, eqs. (11), (89), (96): Convert the correlation x into <cos^2 theta>.
+- :func:`x_of_cos2`, eq. (89): Convert <cos^2 theta> into the correlation x.
+- :func:`riccati`, eqs. (97), (97a): Compute the coefficients a0, a1, a2 of the Riccati equation for
+  x at fixed r.
+- :func:`riccati_solution`, eqs. (98), (rel_time): Solve the Riccati equation for its relaxation
+  time and stable steady state.
+- :func:`x_regular_start`, eq. (92): Compute the correlation x(0+) right after a spin-free start
+  r(0) = 0.
+- :func:`smooth_limit_K0`, eq. (20): Compute K0, the smooth limit of <cos^2 theta>_inf - 1/3 in the
+  linear theory.
+- :func:`smooth_limit_K0_exact`, eqs. (20), (88), (92): Compute K0 from the exact fixed point
+  instead of the linear one.
+- :func:`etas`, eq. (def_etaeta): Map the coefficients of restitution to eta_n and eta_t.
+- :func:`eta_forms`, eq. (def_etaeta): Map the coefficients of restitution to the eta's, their exact
+  complements and ln eta_t.
+- :func:`coefficient_forms`, eqs. (13), (15)-(18): Evaluate the coefficients from exact complements,
+  scaled to stay finite at the edges.
+- :func:`two_c_minus_a`, eqs. (13), (97a): Evaluate 2C - A as one polynomial.
+- :func:`a2_on_root`, eqs. (95), (97a): Compute the Riccati coefficient a2 at r = r_inf^(0) without
+  cancellation.
+- :func:`unscaled`, eqs. (13), (15)-(18): Convert the scaled coefficients Bh, B0h, B1h, C0h back to
+  B, B0, B1, C0.
+- :func:`scale_b_type`, eqs. (13), (15)-(18): Scale the B-type coefficients B, B0, B1, C0 by
+  1/eta_t^2.
+- :func:`scaled_rates`, eqs. (12), (88), (92): Compute d ln T, d ln R, d ln r and dx per dtau in
+  scaled variables.
+- :func:`x_inf_scaled`, eq. (94): Compute the steady correlation x_inf^(0) at r = r_inf^(0) in
+  scaled variables.
+- :func:`riccati_scaled`, eq. (97a): Compute the Riccati coefficients a0, a1, a2 in scaled
+  variables.
+- :func:`x_start_scaled`, eq. (92): Compute x(0+) for a spin-free start from the scaled
+  coefficients.
+- :func:`u_scaled`, eq. (93): Compute u eta_t^2, where u = (A - C)/(2 B) fixes r_inf^(0).
+
+``generated.paper_formulas``: The coefficients exactly as printed in the paper, typos included.
+
+- :func:`paper_coefficients_eta`, eqs. (13), (15)-(18): Evaluate the coefficients A, B, C, A0, B0,
+  C0, A1, B1 exactly as printed.
+
+``generated.sonine``: Sonine closures of the homogeneous cooling state, levels 1-3 (beyond the
+paper).
+
+- :func:`sonine1_rates`, eq. (3) with the Sonine ansatz: Compute the rates of the Sonine closure of
+  level 1.
+- :func:`sonine2_rates`, eq. (3) with the Sonine ansatz: Compute the rates of the Sonine closure of
+  level 2.
+- :func:`sonine3_rates`, eq. (3) with the Sonine ansatz: Compute the rates of the Sonine closure of
+  level 3.
+- :func:`sonine_moments`, eqs. (4), (11) with the Sonine ansatz: Compute <cos^2 theta> and <(c.w)^2>
+  of the Sonine ansatz.
+- :func:`sonine1_a02_self_rate`, eq. (3) with the Sonine ansatz: Compute d(da02/dtau)/da02 of the
+  level-1 Sonine closure.
+
+Constant ``COEFFICIENT_NAMES``: The names of the coefficients of eqs. (13), (15)-(18), in the
+paper's order.
 """
 
 from .formulas import (
@@ -76,6 +117,7 @@ from .sonine import (
     sonine1_a02_self_rate,
 )
 
+# The names of the coefficients of eqs. (13), (15)-(18), in the paper's order.
 COEFFICIENT_NAMES = ('A', 'B', 'C', 'A0', 'B0', 'C0', 'A1', 'B1')
 
 __all__ = [
