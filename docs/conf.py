@@ -52,8 +52,12 @@ numpydoc_xref_param_type = False
 # (otherwise docs/_ext/roughgas_docs.py demotes warnings located in docstrings to messages).
 STRICT_DOCSTRINGS = os.environ.get("ROUGHGAS_DOCS_STRICT", "") == "1"
 numpydoc_validation_checks = {"all", "ES01", "EX01", "SA01"} if STRICT_DOCSTRINGS else set()
-API_MODULES = ("roughgas.theory", "roughgas.parameters", "roughgas.coefficients", "roughgas.dsmc",
-               "roughgas.md", "roughgas.sim", "roughgas.sim.registry", "generated")  # fmt: skip
+API_MODULES = ("roughgas.theory", "roughgas.parameters", "roughgas.coefficients", "roughgas.sonine",
+               "roughgas.statistics", "roughgas.collision", "roughgas.dsmc", "roughgas.md", "roughgas.sim",
+               "roughgas.sim.protocol", "roughgas.sim.registry", "roughgas.scenes", "roughgas.scenes.scene",
+               "roughgas.scenes.plan", "roughgas.scenes.runner", "roughgas.scenes.budget",
+               "roughgas.scenes.cost", "roughgas.scenes.executors", "roughgas.scenes.store",
+               "generated")  # fmt: skip
 
 
 def _imported_names():

@@ -2,9 +2,17 @@
 
 Both mix the particles into random cells each sweep and run Bird's no-time-counter scheme inside
 each cell: candidate pairs drawn with replacement, majorant U_c = 2 (1 + margin) x the cell's
-velocity radius (a true bound on every |v_ij| in the cell), acceptance |v_ij|/U_c, n drawn from
+velocity radius (a true bound on every ``|v_ij|`` in the cell), acceptance ``|v_ij| / U_c``, n drawn from
 the collision kernel ~ max(0, -n.v_ij), eq. (3).  K_c, the number of candidates of cell c, is
 proportional to M_c U_c, so all cells share one time step.
+
+``HAVE_NUMBA``
+    Whether the numba kernels (roughgas.dsmc.kernels) import.
+``MOMENTS``
+    The per-cell moment columns, 11 (see `moments_of`).
+``MARGIN``
+    The headroom of the majorant, 0.05, for speeds that grow within a sweep (spin ->
+    translation).
 """
 
 import math
@@ -12,6 +20,20 @@ import math
 import numpy as np
 
 from ..collision import collide_eta
+
+__all__ = [
+    "HAVE_NUMBA",
+    "MARGIN",
+    "MOMENTS",
+    "NumbaEngine",
+    "NumpyEngine",
+    "candidate_rate",
+    "cell_count",
+    "even_bounds",
+    "make_engine",
+    "moments_of",
+    "sample_normals",
+]
 
 try:
     from . import kernels
@@ -26,28 +48,83 @@ MARGIN = 0.05  # headroom of the majorant for speeds that grow within a sweep (s
 
 
 def candidate_rate(dtau, T_start):
-    """Candidates per particle per unit majorant: K_c = rate M_c U_c gives dtau per sweep.
+    """Return the candidates per particle per unit majorant that advance tau by dtau.
 
-    Expected collisions per particle = 8 K sqrt(T/pi) / (M U) (E|v12| = 4 sqrt(T/pi), m = 1).
+    A cell of M_c particles with majorant U_c draws K_c = rate M_c U_c candidates and accepts
+    each with probability ``|v_ij| / U_c``; with the mean ``|v_12|`` = 4 sqrt(T/pi) (m = 1)
+    that is 8 K sqrt(T/pi)/(M U) expected collisions per particle, the tau of eq. (12).
+
+    Parameters
+    ----------
+    dtau : float
+        The tau per sweep, > 0.
+    T_start : float
+        The temperature at the start of the sweep, > 0.
+
+    Returns
+    -------
+    float
+        The rate dtau sqrt(pi) / (8 sqrt(T_start)).
     """
     return dtau * math.sqrt(math.pi) / (8.0 * math.sqrt(T_start))
 
 
 def cell_count(n, cell):
-    """Cells of at most `cell` rows: ceil(n / cell), at least one."""
+    """Return the number of cells of at most `cell` rows that hold n rows.
+
+    Parameters
+    ----------
+    n : int
+        Rows (particles), >= 0.
+    cell : int
+        The most rows per cell, >= 1.
+
+    Returns
+    -------
+    int
+        The number ceil(n / cell), at least 1.
+    """
     return max(1, -(-n // cell))
 
 
 def even_bounds(n, parts):
-    """Bounds of `parts` contiguous pieces of n rows whose sizes differ by at most one."""
+    """Return the bounds of `parts` contiguous pieces of n rows whose sizes differ by at most one.
+
+    Parameters
+    ----------
+    n : int
+        Rows, >= 0.
+    parts : int
+        Pieces, >= 1.
+
+    Returns
+    -------
+    numpy.ndarray
+        The parts + 1 int64 bounds, from 0 to n.
+    """
     return (np.arange(parts + 1, dtype=np.int64) * n) // parts
 
 
 class NumbaEngine:
-    """Cells of at most kernels.CELL rows, gathered each sweep from BLOCKS permuted source blocks.
+    """The numba sweep engine: cells of at most kernels.CELL rows, mixed from permuted blocks.
 
-    The source blocks cover every row, so every particle can reach every cell in one sweep, for
-    every N (odd, prime, below or just off a multiple of CELL).
+    Each sweep gathers every cell from kernels.BLOCKS permuted source blocks; the source
+    blocks cover every row, so every particle can reach every cell in one sweep, for every N
+    (odd, prime, below or just off a multiple of CELL).  Collisions and moments run in the
+    parallel kernels of roughgas.dsmc.kernels (serial twins for a single cell).
+
+    Parameters
+    ----------
+    v : numpy.ndarray
+        Velocities, shape (N, 3), float64; the engine owns them from now on.
+    w : numpy.ndarray
+        Angular velocities, shape (N, 3), float64.
+    seed : int
+        Seed of the engine's random streams.
+    gas : roughgas.sim.Gas
+        The validated gas (its eta_n, eta_t and q).
+    spin : bool
+        Whether collisions update the spins (False: smooth spheres, no spin observable).
     """
 
     name = "numba"
@@ -79,7 +156,20 @@ class NumbaEngine:
         return np.uint64(self._rng.integers(0, 2**63, dtype=np.int64))
 
     def mix(self, shift, sv, sw):
-        """New random cells: permute the source blocks, rescale v <- (v - shift) sv, w <- w sw."""
+        """Mix the particles into new random cells and rescale them.
+
+        Permutes the source blocks, gathers each cell from BLOCKS of them and shuffles it,
+        with v <- (v - shift) sv and w <- w sw on the way.
+
+        Parameters
+        ----------
+        shift : numpy.ndarray
+            The velocity subtracted, shape (3,) (the mean velocity: zero total momentum).
+        sv : float
+            The velocity scale.
+        sw : float
+            The angular velocity scale.
+        """
         order = self._rng.permutation(len(self._sizes)).astype(np.int64)
         dst = np.zeros(len(order) + 1, dtype=np.int64)
         np.cumsum(self._sizes[order], out=dst[1:])
@@ -90,7 +180,22 @@ class NumbaEngine:
         self.bounds = np.ascontiguousarray(dst[:: self.blocks])
 
     def collide(self, rate, level):
-        """NTC collisions in the current cells; returns (collisions, truncations)."""
+        """Run the no-time-counter collisions in the current cells.
+
+        Parameters
+        ----------
+        rate : float
+            Candidates per particle per unit majorant (`candidate_rate`).
+        level : int
+            The moments to measure afterwards: 0, 1 (cos^2 theta) or 2 (fourth moments).
+
+        Returns
+        -------
+        collisions : int
+            The accepted collisions.
+        truncations : int
+            Candidates whose acceptance exceeded 1.
+        """
         self._collide(
             self.v,
             self.w,
@@ -110,19 +215,70 @@ class NumbaEngine:
         return int(hits), int(trunc)
 
     def sweep(self, shift, sv, sw, rate, level):
-        """Mix and collide; returns (collisions, truncations, per-cell moments after the sweep)."""
+        """Run one sweep: `mix`, then `collide`.
+
+        Parameters
+        ----------
+        shift : numpy.ndarray
+            The velocity subtracted, shape (3,).
+        sv : float
+            The velocity scale.
+        sw : float
+            The angular velocity scale.
+        rate : float
+            Candidates per particle per unit majorant.
+        level : int
+            The moments to measure: 0, 1 or 2.
+
+        Returns
+        -------
+        collisions : int
+            The accepted collisions.
+        truncations : int
+            Candidates whose acceptance exceeded 1.
+        moments : numpy.ndarray
+            Per-cell moments after the sweep, shape (cells, MOMENTS).
+        """
         self.mix(shift, sv, sw)
         hits, trunc = self.collide(rate, level)
         return hits, trunc, self.cell_mom
 
     def measure(self, level):
-        """Per-cell moments of the current state (ncell x MOMENTS, see kernels._moments_of)."""
+        """Measure the per-cell moments of the current state.
+
+        Parameters
+        ----------
+        level : int
+            0 (momentum, v^2, w^2), 1 (and cos^2 theta) or 2 (and the fourth moments).
+
+        Returns
+        -------
+        numpy.ndarray
+            Shape (cells, MOMENTS), the columns of `moments_of`.
+        """
         self._moments(self.v, self.w, self.bounds, self.cell_mom, level)
         return self.cell_mom
 
 
 def sample_normals(rng, e):
-    """n with density ~ max(0, -n.e) for unit vectors e (rows); basis of Duff et al. (2017)."""
+    """Draw collision normals n with density ~ max(0, -n.e) about unit vectors e.
+
+    The collision kernel of eq. (6) for a pair with relative velocity along e: n.e = -sqrt(u1)
+    has density ~ ``|n.e|`` on the back hemisphere, the azimuth is uniform, in the
+    orthonormal basis of Duff et al. (2017).
+
+    Parameters
+    ----------
+    rng : numpy.random.Generator
+        The random stream.
+    e : numpy.ndarray
+        Unit vectors, shape (M, 3).
+
+    Returns
+    -------
+    numpy.ndarray
+        Unit normals, shape (M, 3), with n.e <= 0.
+    """
     sg = np.where(e[:, 2] >= 0, 1.0, -1.0)
     aa = -1.0 / (sg + e[:, 2])
     bb = e[:, 0] * e[:, 1] * aa
@@ -134,7 +290,27 @@ def sample_normals(rng, e):
 
 
 def moments_of(v, w, bounds, level):
-    """Per-cell moments (ncell x MOMENTS), the columns of kernels._moments_of."""
+    """Return the per-cell moments of a state, as the numba kernels compute them.
+
+    Columns: sum v (3), v^2, w^2, the cos^2 theta of eq. (4) summed over particles with
+    v, w != 0, their count, v^4, w^4, v^2 w^2 and (v.w)^2.
+
+    Parameters
+    ----------
+    v : numpy.ndarray
+        Velocities, shape (N, 3).
+    w : numpy.ndarray
+        Angular velocities, shape (N, 3).
+    bounds : numpy.ndarray
+        Cell bounds, cells + 1 increasing indices from 0 to N.
+    level : int
+        0 fills the momentum, v^2 and w^2; 1 adds cos^2 theta; 2 adds the fourth moments.
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape (cells, MOMENTS); the columns not filled are zero.
+    """
     lo = bounds[:-1]
     vv, ww = np.einsum("ij,ij->i", v, v), np.einsum("ij,ij->i", w, w)
     out = np.zeros((len(lo), MOMENTS))
@@ -154,8 +330,25 @@ def moments_of(v, w, bounds, level):
 
 
 class NumpyEngine:
-    """A global permutation into cells of at most CELL rows every sweep (every particle can reach
-    every cell); candidates processed in rounds, one per cell."""
+    """The numpy sweep engine: a global permutation into cells of at most CELL rows every sweep.
+
+    The fallback without numba, the same algorithm vectorised over cells: every particle can
+    reach every cell each sweep, and candidates are processed in rounds, one per cell
+    (roughgas.collision.collide_eta applies the rule).
+
+    Parameters
+    ----------
+    v : numpy.ndarray
+        Velocities, shape (N, 3), float64.
+    w : numpy.ndarray
+        Angular velocities, shape (N, 3), float64.
+    seed : int
+        Seed of the engine's random stream.
+    gas : roughgas.sim.Gas
+        The validated gas.
+    spin : bool
+        Whether collisions update the spins.
+    """
 
     name = "numpy"
     CELL = 512
@@ -170,11 +363,38 @@ class NumpyEngine:
         self.cell_mom = np.zeros((self.ncell, MOMENTS))
 
     def mix(self, shift, sv, sw):
+        """Permute the particles into new cells and rescale them.
+
+        Parameters
+        ----------
+        shift : numpy.ndarray
+            The velocity subtracted, shape (3,).
+        sv : float
+            The velocity scale.
+        sw : float
+            The angular velocity scale.
+        """
         perm = self._rng.permutation(self.v.shape[0])
         self.v = (self.v[perm] - shift) * sv
         self.w = self.w[perm] * sw
 
     def collide(self, rate, level):
+        """Run the no-time-counter collisions in the current cells and measure the moments.
+
+        Parameters
+        ----------
+        rate : float
+            Candidates per particle per unit majorant (`candidate_rate`).
+        level : int
+            The moments to measure: 0, 1 or 2.
+
+        Returns
+        -------
+        collisions : int
+            The accepted collisions.
+        truncations : int
+            Candidates whose acceptance exceeded 1.
+        """
         rng = self._rng
         lo, size = self.bounds[:-1], np.diff(self.bounds)
         centre = np.add.reduceat(self.v, lo, axis=0) / size[:, None]
@@ -211,16 +431,74 @@ class NumpyEngine:
         return hits, trunc
 
     def sweep(self, shift, sv, sw, rate, level):
+        """Run one sweep: `mix`, then `collide`.
+
+        Parameters
+        ----------
+        shift : numpy.ndarray
+            The velocity subtracted, shape (3,).
+        sv : float
+            The velocity scale.
+        sw : float
+            The angular velocity scale.
+        rate : float
+            Candidates per particle per unit majorant.
+        level : int
+            The moments to measure: 0, 1 or 2.
+
+        Returns
+        -------
+        collisions : int
+            The accepted collisions.
+        truncations : int
+            Candidates whose acceptance exceeded 1.
+        moments : numpy.ndarray
+            Per-cell moments after the sweep, shape (cells, MOMENTS).
+        """
         self.mix(shift, sv, sw)
         hits, trunc = self.collide(rate, level)
         return hits, trunc, self.cell_mom
 
     def measure(self, level):
+        """Measure the per-cell moments of the current state.
+
+        Parameters
+        ----------
+        level : int
+            0, 1 or 2 (see `moments_of`).
+
+        Returns
+        -------
+        numpy.ndarray
+            Shape (cells, MOMENTS).
+        """
         self.cell_mom = moments_of(self.v, self.w, self.bounds, level)
         return self.cell_mom
 
 
 def make_engine(backend, *args):
+    """Create the sweep engine of a DSMC run.
+
+    Both engines run the same algorithm (Bird's no-time-counter scheme in random cells, the
+    collision rule of eq. (3)); they differ in speed and in their random streams.
+
+    Parameters
+    ----------
+    backend : {"auto", "numba", "numpy"}
+        ``"auto"``: numba if installed, else numpy.
+    *args
+        The engine's arguments: v, w, seed, gas, spin (see NumbaEngine).
+
+    Returns
+    -------
+    NumbaEngine or NumpyEngine
+        The engine, owning v and w.
+
+    Raises
+    ------
+    ValueError
+        Naming backend: unknown, or ``"numba"`` without numba installed.
+    """
     if backend == "auto":
         backend = "numba" if HAVE_NUMBA else "numpy"
     if backend == "numba" and not HAVE_NUMBA:

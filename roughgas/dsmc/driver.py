@@ -22,11 +22,82 @@ from . import checks
 from .backends import candidate_rate, make_engine
 from .memory import check_memory
 
+__all__ = ["DSMCResult", "simulate"]
+
 
 @dataclass(kw_only=True)
 class DSMCResult(SimResult):
-    """The shared keys (sim.SimResult; samples = sweeps in the window, step = tau per sweep) plus
-    the DSMC's own."""
+    """The result of a DSMC run: the keys of every simulator plus the DSMC's own.
+
+    The shared keys are those of roughgas.sim.SimResult (samples = sweeps in the window,
+    step = tau per sweep); the DSMC adds the sweep count and the diagnostics of its run-time
+    checks (roughgas.dsmc.checks).  Means and standard errors are over tau in [discard, tau],
+    tau = omega_E t of eq. (12).
+
+    Parameters
+    ----------
+    eps_n : float
+        Normal coefficient of restitution, in [0, 1].
+    eps_t : float
+        Tangential coefficient of restitution, in [-1, 1].
+    q : float
+        Reduced moment of inertia, q > 0.
+    particles : int
+        Number of particles N.
+    seed : int
+        The seed of the run's random stream.
+    tau : float
+        The final tau reached (>= the requested one: the last sweep may overshoot).
+    discard : float
+        The transient left out of the means, in collisions per particle.
+    step : float
+        The tau per sweep (two sampling instants are one sweep apart).
+    r : float or None
+        The steady mean of r = R/T; None if not observed.
+    r_err : float or None
+        Its standard error; None if not observed or fewer than 4 samples.
+    cos2 : float or None
+        The steady mean of ``<cos^2 theta>``, eq. (4); None if not observed.
+    cos2_err : float or None
+        Its standard error; None if not observed or fewer than 4 samples.
+    collisions : int
+        Collisions over the whole run.
+    collisions_per_particle : float
+        2 collisions / N: equals tau within the clock check.
+    samples : int
+        Sweeps in the window [discard, tau].
+    log_T : float
+        The logarithm ln T(tau)/T(0) (the velocities are rescaled to T = 1 every sweep).
+    wall_s : float
+        Wall seconds of the run.
+    backend : str
+        ``"numba"`` or ``"numpy"``.
+    errors : dict, default {}
+        Per observable: ``tau_int_samples``, ``effective_samples``, ``reliable``, ``method``
+        (roughgas.statistics.MeanError.info).
+    cumulants : dict or None, default None
+        ``a20``, ``a02``, ``a11``, ``cw2`` and their ``*_err`` when observed.
+    series : dict or None, default None
+        Arrays ``tau``, ``T``, ``R`` (relative to T(0)), ``r``, ``cos2``, ``bulk`` and the
+        observed cumulants, one value per sweep from tau = 0.
+    histograms : dict or None, default None
+        The f(``|cos theta|``) of the speed classes at the end (roughgas.sim.histograms).
+    sweeps : int
+        Sweeps (mixing plus collisions in every cell) of the run.
+    truncated_pairs : int
+        Candidate pairs whose acceptance exceeded 1 (a speed grew past the cell's majorant).
+    cells : int
+        Collision cells.
+    bulk_ratio_max : float
+        The largest chi2/dof over the sweeps of the cells' centre-of-mass motion (about 1 in
+        a well-mixed gas).
+    clock_drift : float
+        ``|collisions per particle / tau - 1|`` at the end.
+
+    See Also
+    --------
+    simulate : The run that returns it.
+    """
 
     sweeps: int
     truncated_pairs: int  # candidates whose acceptance exceeded 1 (speed grew past the majorant)
@@ -80,16 +151,83 @@ def simulate(
     backend="auto",
     progress=None,
 ):
-    """Run the DSMC to tau (collisions per particle) and average over [discard, tau].
+    """Run the homogeneous DSMC to tau and average over [discard, tau].
 
-    observe: which steady means to compute ('r', 'cos2', and the cumulants 'a20', 'a02', 'a11',
-    'cw2'); series: record tau, T, R, r, cos2, the bulk ratio (and observed cumulants) every
-    sweep; histogram: f(|cos theta|) classes at the end.  step is the tau per sweep (collisions
-    per particle between two mixings of the cells; halve it to measure the step bias).  With
-    eps_t = 1 and no spin observable, the rotational update is skipped.  Standard errors come
-    from the autocorrelation of the sampled series (statistics.mean_error).  Raises ValueError
-    for bad input or a size that does not fit in memory, and checks.SelfCheckError when a
-    run-time invariant fails.
+    Direct simulation Monte Carlo of the Boltzmann equation of rough inelastic spheres under
+    molecular chaos (Sec. IV of the paper, sec:simulations): Bird's no-time-counter collisions
+    in random cells with the collision rule of eqs. (1)-(3), (def_delta), (def_etaeta) and
+    normals drawn from the collision kernel of eq. (6).  Time is tau = omega_E t, the expected
+    collisions per particle (eq. (12)); T and R are the temperatures of eq. (5), r = R/T and
+    cos2 the ``<cos^2 theta>`` of eq. (4).  With eps_t = 1 and no spin observable the
+    rotational update is skipped.  Standard errors come from the autocorrelation of the
+    sampled series (roughgas.statistics.mean_error).  The run is reproducible bit for bit for
+    a given seed and backend, whatever the thread count.
+
+    Parameters
+    ----------
+    eps_n : float
+        Normal coefficient of restitution, in [0, 1].
+    eps_t : float
+        Tangential coefficient of restitution, in [-1, 1] (1 smooth, -1 perfectly rough).
+    q : float
+        Reduced moment of inertia, q > 0 with I = q m a^2 (2/5 for homogeneous spheres).
+    particles : int
+        Number of particles N, an integer >= 2 that fits in memory.
+    tau : float
+        Length of the run in collisions per particle, finite and > 0.
+    discard : float, default 0.0
+        The transient left out of the steady means, in [0, tau).
+    seed : int, default 0
+        Seed of the random streams.
+    r0 : float, default 1.0
+        The initial R/T, finite and >= 0 (the start is Maxwellian and uncorrelated).
+    omega_zero : bool, default False
+        Start without spin (also with r0 = 0).
+    observe : tuple of str, default ("r", "cos2")
+        The steady means to compute, from roughgas.sim.OBSERVABLES: ``"r"``, ``"cos2"`` and
+        the cumulants ``"a20"``, ``"a02"``, ``"a11"``, ``"cw2"``.
+    series : bool, default False
+        Record tau, T, R, r, cos2, the bulk ratio (and the observed cumulants) every sweep.
+    histogram : bool, default False
+        Measure f(``|cos theta|``) of the speed classes at the end (eq. (angular_dist)).
+    step : float, default 0.5
+        The tau per sweep (collisions per particle between two mixings of the cells), in
+        (0, 2]; halve it to measure the step bias.
+    backend : {"auto", "numba", "numpy"}, default "auto"
+        The sweep engine: numba if installed (``"auto"``), else the numpy fallback.
+    progress : bool or None, default None
+        Show a progress bar on stderr (None: only on a terminal).
+
+    Returns
+    -------
+    DSMCResult
+        The means, standard errors, diagnostics and, if asked for, the series and histograms.
+
+    Raises
+    ------
+    ValueError
+        Naming the parameter: eps_n, eps_t or q out of range, particles, tau, discard, step,
+        r0 or observe invalid, backend unknown or ``"numba"`` without numba, or particles
+        too many for the available memory.
+    roughgas.sim.SelfCheckError
+        If a run-time invariant fails (the bulk flow or the clock check of
+        roughgas.dsmc.checks, or a frozen gas); ``python -m roughgas dsmc`` exits with
+        status 3.
+
+    See Also
+    --------
+    roughgas.theory.steady_state : The theory it checks.
+
+    Examples
+    --------
+    >>> from roughgas import theory
+    >>> from roughgas.dsmc import simulate
+    >>> res = simulate(0.9, 0.0, 0.4, particles=2000, tau=40, discard=20, seed=1)
+    >>> res.particles, res.tau >= 40, res.samples > 20
+    (2000, True, True)
+    >>> ss = theory.steady_state(0.9, 0.0, 0.4)
+    >>> bool(abs(res.r / ss.r - 1) < 0.1), bool(res.cos2 < 1 / 3)
+    (True, True)
     """
     gas = Gas.of(eps_n, eps_t, q)  # ValueError naming the parameter
     q = gas.q

@@ -7,6 +7,15 @@ Cost of one run (seconds, kernels loaded):
 
 with S = tau / step sweeps and C = N tau / 2 collisions, fitted by relative least squares to
 CALIBRATION_RUNS timed on the machine (the fastest of `repeats`, so a passing load stays out).
+
+``ENGINE``
+    The DSMC's engine, the instance roughgas.sim.registry finds.
+``CALIBRATION_RUNS``
+    The (particles, tau, step) of the timed runs.
+``TERMS``
+    The names of the cost constants, in the order of the model above.
+``MIN_PARTICLES``
+    The least N an accuracy target chooses, 20 000.
 """
 
 import math
@@ -23,6 +32,8 @@ from ..sim.threads import get_threads, set_threads
 from . import backends
 from .driver import simulate
 from .memory import available_bytes, estimate_bytes
+
+__all__ = ["CALIBRATION_RUNS", "ENGINE", "MIN_PARTICLES", "TERMS", "DSMCEngine", "DSMCStep"]
 
 # (particles, tau, step): small and large N, few and many sweeps, two steps
 CALIBRATION_RUNS = [
@@ -43,7 +54,43 @@ MIN_PARTICLES = 20_000
 
 @dataclass(frozen=True, kw_only=True)
 class DSMCStep(SimStep):
-    """One DSMC run (roughgas.dsmc.simulate) per point and seed."""
+    """One DSMC run (roughgas.dsmc.simulate) per point and seed.
+
+    The fields of roughgas.sim.SimStep, with no own inputs and no variants.
+
+    Parameters
+    ----------
+    point : tuple of float
+        (eps_n, eps_t, q), validated.
+    seed : int
+        The seed number.
+    particles : int
+        Number of particles N.
+    tau : float
+        Length of the run in collisions per particle.
+    discard : float
+        The transient left out of the steady means.
+    step : float
+        The tau per sweep.
+    r0 : float
+        The initial R/T.
+    omega_zero : bool
+        Start without spin.
+    observe : tuple of str
+        The steady means to compute.
+    series : tuple of float
+        The tau values to report.
+    histogram : bool
+        Whether to measure f(``|cos theta|``) at the end.
+    target : tuple, default ()
+        ((quantity, standard error), ...) the planner chose N and the window for.
+    predicted_seconds : float, default 0.0
+        Predicted in-process seconds.
+    kernel_seconds : float, default 0.0
+        The kernel load, paid by the first DSMC step in a process.
+    budget : tuple, default ()
+        The error budget per observed steady quantity.
+    """
 
     engine: ClassVar[str] = "dsmc"
     SCHEMA: ClassVar[int] = 2
@@ -55,6 +102,13 @@ def _terms(particles, tau, step):
 
 
 class DSMCEngine(Engine):
+    """The DSMC behind the engine protocol: the [dsmc] scene section, its steps, cost and tables.
+
+    Takes accuracy targets (the planner chooses N, the window and the discard); writes the
+    tables ``dsmc_steady``, ``dsmc_series`` and ``histograms``; its cost model is the one of
+    the module docstring.
+    """
+
     name = "dsmc"
     title = "DSMC"
     step_type = DSMCStep
@@ -71,7 +125,13 @@ class DSMCEngine(Engine):
     }
 
     def max_particles(self):
-        """The largest N that fits in the available memory."""
+        """Return the largest N that fits in the available memory.
+
+        Returns
+        -------
+        int
+            At least MIN_PARTICLES; 10**10 where the memory is unknown.
+        """
         have = available_bytes()
         if have is None:
             return 10**10
@@ -79,12 +139,37 @@ class DSMCEngine(Engine):
         return max(MIN_PARTICLES, int((0.9 * have - estimate_bytes(0)) / per))
 
     def backend(self):
+        """Return the backend the DSMC's steps run on.
+
+        Returns
+        -------
+        str
+            ``"numba"`` if installed, else ``"numpy"``.
+        """
         return "numba" if backends.HAVE_NUMBA else "numpy"
 
     def warm(self):
+        """Load (or compile) the kernels: a tiny run of 64 particles."""
         simulate(0.9, 0.5, 0.4, particles=64, tau=1.0)
 
     def calibrate(self, threads=None, repeats=3):
+        """Measure the cost constants of the module docstring on this machine.
+
+        Times CALIBRATION_RUNS (smaller ones on the numpy backend), the fastest of `repeats`
+        each, and fits the TERMS by non-negative relative least squares.
+
+        Parameters
+        ----------
+        threads : int or None, default None
+            The numba threads to measure with (None: the current setting, restored after).
+        repeats : int, default 3
+            Timings per run, >= 1.
+
+        Returns
+        -------
+        dict
+            ``backend`` and one constant (seconds per unit) per TERMS entry.
+        """
         before = get_threads()
         if threads is not None:
             set_threads(threads)
@@ -112,9 +197,42 @@ class DSMCEngine(Engine):
         return {"backend": self.backend(), **dict(zip(TERMS, map(float, coef)))}
 
     def seconds(self, params, step):
+        """Predict the in-process seconds of a DSMC step from the calibrated constants.
+
+        Parameters
+        ----------
+        params : dict
+            The constants of `calibrate`.
+        step : DSMCStep
+            The step.
+
+        Returns
+        -------
+        float
+            The seconds run + particle N + sweep S + particle_sweep N S + collision N tau / 2,
+            with S = tau / step sweeps.
+        """
         return float(np.array([params[k] for k in TERMS]) @ _terms(step.particles, step.tau, step.step))
 
     def execute(self, step):
+        """Run one DSMC step and return its table rows.
+
+        Parameters
+        ----------
+        step : DSMCStep
+            The step.
+
+        Returns
+        -------
+        dict
+            ``dsmc_steady`` (one row, if the step observes steady means), ``dsmc_series`` and
+            ``histograms`` (if asked for), as lists of row dicts.
+
+        Raises
+        ------
+        roughgas.sim.SelfCheckError
+            If a run-time invariant fails.
+        """
         res = simulate(
             *step.point,
             **step.run_args(),

@@ -8,12 +8,33 @@ per-cell majorant (n drawn from the collision kernel ~ max(0, -n.v12), eq. 3) an
 per-cell moments.  Random numbers: counter-based splitmix64 keyed by (seed, sweep, cell), so a
 run is reproducible bit for bit whatever the thread count; reductions are per cell, summed in a
 fixed order.
+
+``CELL``
+    The most rows per cell, 2048.
+``BLOCKS``
+    The source blocks gathered into one cell per sweep, 8.
+
+The ``*_serial`` kernels are the same functions compiled without the thread pool, for a gas of
+one cell.
 """
 
 import numpy as np
 from numba import njit, prange
 
 from ..collision import collide_pair
+
+__all__ = [
+    "BLOCKS",
+    "CELL",
+    "cell_moments",
+    "cell_moments_serial",
+    "collide_cells",
+    "collide_cells_serial",
+    "mix_cells",
+    "mix_cells_serial",
+    "stream",
+    "warm",
+]
 
 CELL = 2048  # maximum rows per cell
 BLOCKS = 8  # source blocks gathered into one cell per sweep
@@ -40,7 +61,20 @@ def _next(state):
 
 @njit(inline="always")
 def stream(key, index):
-    """Initial state of the random stream number `index` under `key`."""
+    """Return the initial state of the random stream number `index` under `key`.
+
+    Parameters
+    ----------
+    key : numpy.uint64
+        The sweep's key.
+    index : int
+        The stream's number (the cell), >= 0.
+
+    Returns
+    -------
+    numpy.uint64
+        The splitmix64 state.
+    """
     return _mix(key ^ _mix(np.uint64(index) + _GOLDEN))
 
 
@@ -48,9 +82,34 @@ def stream(key, index):
 def mix_cells(v, w, out_v, out_w, src, order, dst, key, shift, sv, sw):
     """Gather every destination cell from its BLOCKS source blocks and shuffle it in cache.
 
-    src: source block bounds (nblocks + 1); order[p]: the source block placed at position p;
-    dst: destination bounds of the positions (cell c = positions c BLOCKS ... (c+1) BLOCKS - 1).
-    Rescales v <- (v - shift) sv, w <- w sw on the way.
+    Rescales v <- (v - shift) sv, w <- w sw on the way; cell c is shuffled with the random
+    stream c under `key` (Fisher-Yates).
+
+    Parameters
+    ----------
+    v : numpy.ndarray
+        Velocities, shape (N, 3).
+    w : numpy.ndarray
+        Angular velocities, shape (N, 3).
+    out_v : numpy.ndarray
+        The mixed velocities (written), shape (N, 3).
+    out_w : numpy.ndarray
+        The mixed angular velocities (written), shape (N, 3).
+    src : numpy.ndarray
+        Source block bounds, nblocks + 1 int64.
+    order : numpy.ndarray
+        The source block placed at each position p, nblocks int64.
+    dst : numpy.ndarray
+        Destination bounds of the positions, nblocks + 1 int64 (cell c holds the positions
+        c BLOCKS ... (c + 1) BLOCKS - 1).
+    key : numpy.uint64
+        The key of the sweep's random streams.
+    shift : numpy.ndarray
+        The velocity subtracted, shape (3,).
+    sv : float
+        The velocity scale.
+    sw : float
+        The angular velocity scale.
     """
     ncell = order.shape[0] // BLOCKS
     for c in prange(ncell):
@@ -125,14 +184,44 @@ def _radius(v, w, lo, hi):
 
 @njit(parallel=True, cache=True)
 def collide_cells(v, w, bounds, key, rate, margin, eta_n, eta_t, inv_q, spin, counts, mom, level):
-    """Bird's no-time-counter scheme inside each cell [bounds[c], bounds[c+1]), sequentially.
+    """Run Bird's no-time-counter collisions inside each cell [bounds[c], bounds[c+1]).
 
     Cell c draws K_c = rate M_c U_c candidate pairs (i != j uniform in the cell, fractional part
-    by a Bernoulli draw), U_c = 2 (1 + margin) radius_c, a true bound on every |v_ij| in the
-    cell, and accepts one with probability |v_ij| / U_c.  K_c proportional to U_c keeps one
-    common time step.  A particle may collide several times per sweep (no disjoint-pairing
-    bias).  Acceptances above 1 (a collision pushed a speed past the bound) are counted in
-    counts[c, 1].
+    by a Bernoulli draw), U_c = 2 (1 + margin) radius_c, a true bound on every ``|v_ij|`` in the
+    cell, and accepts one with probability ``|v_ij| / U_c``, with the normal drawn from the
+    kernel of eq. (6) and the rule of eq. (3).  K_c proportional to U_c keeps one common time
+    step.  A particle may collide several times per sweep (no disjoint-pairing bias).  The
+    cells run in parallel, each sequentially with its own random stream.
+
+    Parameters
+    ----------
+    v : numpy.ndarray
+        Velocities, shape (N, 3), updated in place.
+    w : numpy.ndarray
+        Angular velocities, shape (N, 3), updated in place if spin.
+    bounds : numpy.ndarray
+        Cell bounds, cells + 1 int64.
+    key : numpy.uint64
+        The key of the sweep's random streams.
+    rate : float
+        Candidates per particle per unit majorant.
+    margin : float
+        The majorant's headroom, >= 0.
+    eta_n : float
+        The normal parameter eta_n of eq. (def_etaeta).
+    eta_t : float
+        The tangential parameter eta_t of eq. (def_etaeta).
+    inv_q : float
+        The inverse 1/q of the reduced moment of inertia.
+    spin : bool
+        Whether to update the spins.
+    counts : numpy.ndarray
+        Shape (cells, 2), int64, written: the collisions and the acceptances above 1 (a
+        collision pushed a speed past the bound) of each cell.
+    mom : numpy.ndarray
+        Shape (cells, MOMENTS), written: the cells' moments after their collisions.
+    level : int
+        The moments to measure: 0, 1 or 2.
     """
     ncell = counts.shape[0]
     for c in prange(ncell):
@@ -209,7 +298,23 @@ def _moments_of(v, w, lo, hi, out, c, level):
 
 @njit(parallel=True, cache=True)
 def cell_moments(v, w, bounds, out, level):
-    """Per-cell moments, the columns of _moments_of."""
+    """Measure the per-cell moments of a state, in parallel over the cells.
+
+    The columns of roughgas.dsmc.backends.moments_of.
+
+    Parameters
+    ----------
+    v : numpy.ndarray
+        Velocities, shape (N, 3).
+    w : numpy.ndarray
+        Angular velocities, shape (N, 3).
+    bounds : numpy.ndarray
+        Cell bounds, cells + 1 int64.
+    out : numpy.ndarray
+        Shape (cells, MOMENTS), written.
+    level : int
+        0, 1 or 2: how many of the columns to fill.
+    """
     for c in prange(out.shape[0]):
         _moments_of(v, w, bounds[c], bounds[c + 1], out, c, level)
 
@@ -222,7 +327,13 @@ cell_moments_serial = njit(cache=True)(cell_moments.py_func)
 
 
 def warm(moments):
-    """Load (or compile) every kernel once on a tiny gas, outside any timed region."""
+    """Load (or compile) every kernel once on a tiny gas, outside any timed region.
+
+    Parameters
+    ----------
+    moments : int
+        The moment columns, roughgas.dsmc.backends.MOMENTS.
+    """
     v = np.random.default_rng(0).normal(size=(8, 3))
     w = np.zeros((8, 3))
     out_v, out_w = np.empty_like(v), np.empty_like(w)

@@ -1,4 +1,7 @@
-"""Memory of a DSMC run, estimated before anything is allocated."""
+"""Memory of a DSMC run, estimated before anything is allocated.
+
+``BASE_BYTES`` and `available_bytes` are roughgas.sim.memory's, exported here too.
+"""
 
 from ..sim.memory import BASE_BYTES, available_bytes
 
@@ -10,13 +13,46 @@ HISTOGRAM_BYTES_PER_PARTICLE = 64  # |v|, |omega|, cos, masks at the end
 
 
 def estimate_bytes(particles, histogram=False):
-    """Peak bytes of simulate() for N particles (measured: reports/bench.md, peak RSS)."""
+    """Estimate the peak bytes of a DSMC run of N particles.
+
+    BASE_BYTES plus 136 bytes per particle (v, w, their mixing buffers and the temporaries of
+    the start), 64 more with histograms; measured as the peak RSS (reports/bench.md).
+
+    Parameters
+    ----------
+    particles : int
+        Number of particles N, >= 0.
+    histogram : bool, default False
+        Whether the run measures f(``|cos theta|``) at the end.
+
+    Returns
+    -------
+    int
+        The peak bytes.
+    """
     per = BYTES_PER_PARTICLE + INIT_BYTES_PER_PARTICLE + (HISTOGRAM_BYTES_PER_PARTICLE if histogram else 0)
     return BASE_BYTES + per * int(particles)
 
 
 def check_memory(particles, histogram=False, available=None):
-    """ValueError naming `particles` if the run would not fit in the available memory."""
+    """Check that a DSMC run of N particles fits in the available memory.
+
+    A run may use up to 90 % of it.
+
+    Parameters
+    ----------
+    particles : int
+        Number of particles N.
+    histogram : bool, default False
+        Whether the run measures histograms.
+    available : int or None, default None
+        The available bytes (None: `available_bytes`; unknown memory is not checked).
+
+    Raises
+    ------
+    ValueError
+        Naming particles, with the memory needed and about how many particles fit.
+    """
     need = estimate_bytes(particles, histogram)
     have = available_bytes() if available is None else available
     if have is not None and need > 0.9 * have:

@@ -11,9 +11,27 @@ from . import executors, runner
 from . import plan as plan_mod
 from .scene import load
 
+__all__ = ["add_parsers", "positive_int", "run"]
+
 
 def positive_int(text):
-    """argparse type: an integer >= 1 (exit 2 with the option's name otherwise)."""
+    """Parse an option's value as an integer >= 1 (an argparse type).
+
+    Parameters
+    ----------
+    text : str
+        The option's value.
+
+    Returns
+    -------
+    int
+        The value.
+
+    Raises
+    ------
+    argparse.ArgumentTypeError
+        Unless it is an integer >= 1 (argparse then exits with status 2, naming the option).
+    """
     try:
         value = int(text)
     except ValueError:
@@ -24,6 +42,16 @@ def positive_int(text):
 
 
 def add_parsers(sub):
+    """Add the ``plan`` and ``run`` commands to the CLI.
+
+    Both take SCENE, --quick, --workers, --dask and --threads; plan adds --json and --out (count
+    the steps already done there), run a required --out and --fresh.
+
+    Parameters
+    ----------
+    sub : argparse._SubParsersAction
+        The subcommands of ``python -m roughgas``.
+    """
     for name, text in (
         ("plan", "print the plan of a scene (what will be computed, predicted time)"),
         ("run", "run a scene: results.json, CSV tables and a PNG figure"),
@@ -87,6 +115,35 @@ def _workers(args):
 
 
 def run(args):
+    """Run the ``plan`` or ``run`` command.
+
+    plan prints the plan (steps, error budgets, the predicted wall time on the chosen workers,
+    the steps already done in --out), as one JSON object with --json; run executes it on the
+    chosen executor and writes OUT.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed options (``command`` is ``"plan"`` or ``"run"``).
+
+    Returns
+    -------
+    int
+        The exit status, 0.
+
+    Raises
+    ------
+    roughgas.scenes.scene.SceneError
+        If the scene file is invalid (status 2).
+    roughgas.scenes.plan.PlanError
+        If its accuracy target cannot be met (status 2).
+    roughgas.scenes.runner.OutputError
+        If --out cannot be written (status 2).
+    roughgas.scenes.executors.ExecutorError
+        If the executor cannot be made (status 2).
+    roughgas.scenes.runner.RunError
+        If simulation steps failed.
+    """
     sc = load(args.scene)
     if args.command == "run":
         runner.prepare_output(args.out)

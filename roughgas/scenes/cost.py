@@ -1,5 +1,7 @@
 """Predicted wall time of a scene run, calibrated on the machine that runs it.
 
+The model, in seconds::
+
     process = startup (interpreter, imports) + output (writing the figures)
     step    = scale x (Engine.seconds(constants, step) + kernel, the kernel load only for the
               first step of its engine in a process)
@@ -11,6 +13,13 @@ taken while other processes loaded the machine is used but not cached.  These ma
 speed between sessions, so every calibration stores a short BASELINE workload's time: at every
 load the baseline runs again (about 0.1 s) and, where the machine now runs it more than
 RESCALE_ABOVE slower or faster, every prediction is scaled by the ratio and the model says so.
+
+``RESCALE_ABOVE``
+    The relative change of the baseline that rescales the predictions, 0.2.
+``CACHE_VERSION``
+    The version of the cached calibrations' format: a new one calibrates again.
+``OUTPUT_CODE``
+    The code whose fresh-process time is the output cost (a two-panel matplotlib figure).
 """
 
 import hashlib
@@ -30,13 +39,42 @@ from ..atomic import write_text
 from ..sim import registry
 from ..sim.threads import get_threads
 
+__all__ = [
+    "load",
+    "CostModel",
+    "EngineCost",
+    "baseline_seconds",
+    "machine_key",
+    "cache_dir",
+    "cpu_seconds",
+    "others_busy",
+    "RESCALE_ABOVE",
+    "CACHE_VERSION",
+    "OUTPUT_CODE",
+]
+
 RESCALE_ABOVE = 0.2  # relative change of the baseline that rescales the predictions
 CACHE_VERSION = 3
 
 
 @dataclass(frozen=True)
 class EngineCost:
-    """One simulator's calibrated constants on this machine (Engine.calibrate) and its kernel load."""
+    """One simulator's calibrated constants on this machine and its kernel load.
+
+    Parameters
+    ----------
+    name : str
+        The engine's name.
+    params : dict
+        The constants of its Engine.calibrate.
+    kernel : float
+        The one-off load of its kernels in a fresh process, in seconds.
+    baseline : float
+        The baseline's seconds when these were measured (`baseline_seconds`).
+    busy : bool, default False
+        Whether other processes loaded the machine during the calibration (then it is used
+        but not cached).
+    """
 
     name: str
     params: dict
@@ -47,6 +85,29 @@ class EngineCost:
 
 @dataclass(frozen=True)
 class CostModel:
+    """The cost model of this machine: process costs and every engine's constants.
+
+    Build it with `load`.  Predictions are rescaled by the ratio of the baseline now to the
+    baseline at calibration where they differ by more than RESCALE_ABOVE.
+
+    Parameters
+    ----------
+    startup : float
+        Seconds once per process (interpreter, imports).
+    output : float
+        Seconds of writing the figures of a run.
+    baseline : float
+        The baseline's seconds when the process costs were measured.
+    engines : dict, default {}
+        Engine name -> EngineCost.
+    now : float or None, default None
+        The baseline's seconds at load (None: not measured, no rescaling).
+    busy : bool, default False
+        Whether a calibration was taken while the machine was busy.
+    notes : tuple of str, default ()
+        What the model says about itself (rescaled predictions, a busy calibration).
+    """
+
     startup: float  # seconds, once per process (interpreter, imports)
     output: float  # writing the figures of a run
     baseline: float  # the baseline's seconds when the process costs were measured
@@ -56,29 +117,90 @@ class CostModel:
     notes: tuple = ()
 
     def scale(self, baseline):
-        """now / then for a calibration taken at `baseline`, or 1 within RESCALE_ABOVE."""
+        """Return the factor that rescales a calibration to this machine's speed now.
+
+        Parameters
+        ----------
+        baseline : float
+            The baseline's seconds when the calibration was taken.
+
+        Returns
+        -------
+        float
+            The ratio now / baseline; 1.0 within RESCALE_ABOVE, or without a baseline.
+        """
         if self.now is None or not baseline:
             return 1.0
         ratio = self.now / baseline
         return ratio if abs(ratio - 1.0) > RESCALE_ABOVE else 1.0
 
     def step_seconds(self, step, first=False):
-        """In-process seconds of a simulation step; first: it loads its engine's kernels."""
+        """Predict the in-process seconds of a simulation step.
+
+        Parameters
+        ----------
+        step : roughgas.sim.SimStep
+            The step; its engine must be in the model.
+        first : bool, default False
+            Whether the step is the first of its engine in a process (it loads the kernels).
+
+        Returns
+        -------
+        float
+            The rescaled Engine.seconds, plus the kernel load if first.
+        """
         ec = self.engines[step.engine]
         own = registry.get(step.engine).seconds(ec.params, step) + (ec.kernel if first else 0.0)
         return self.scale(ec.baseline) * own
 
     def kernel_seconds(self, name):
+        """Predict the one-off kernel load of an engine in a fresh process.
+
+        Parameters
+        ----------
+        name : str
+            The engine's name; it must be in the model.
+
+        Returns
+        -------
+        float
+            Rescaled seconds.
+        """
         ec = self.engines[name]
         return self.scale(ec.baseline) * ec.kernel
 
     def process_seconds(self, figures=True):
+        """Predict the seconds of a run's process beyond its steps.
+
+        Parameters
+        ----------
+        figures : bool, default True
+            Whether the run writes its figure.
+
+        Returns
+        -------
+        float
+            Rescaled start-up plus (with figures) output seconds.
+        """
         return self.scale(self.baseline) * (self.startup + (self.output if figures else 0.0))
 
 
 def baseline_seconds(repeats=5):
-    """The fastest of `repeats` runs of a fixed workload of about 20 ms: numpy draws, a gather, a
-    reduction and a sort, as a simulation's sweep does, and a plain Python loop."""
+    """Time the baseline workload: the machine's speed now.
+
+    A fixed workload of about 20 ms: numpy draws, a gather, a reduction and a sort, as a
+    simulation's sweep does, and a plain Python loop.
+
+    Parameters
+    ----------
+    repeats : int, default 5
+        Runs, >= 1; the fastest counts.
+
+    Returns
+    -------
+    float
+        Seconds of the fastest run.
+    """
     best = math.inf
     for _ in range(repeats):
         rng = np.random.default_rng(0)
@@ -93,6 +215,13 @@ def baseline_seconds(repeats=5):
 
 
 def cache_dir():
+    """Return the folder of the cached calibrations.
+
+    Returns
+    -------
+    pathlib.Path
+        $ROUGHGAS_CACHE, else $XDG_CACHE_HOME/roughgas, else ~/.cache/roughgas.
+    """
     env = os.environ.get("ROUGHGAS_CACHE")
     if env:
         return Path(env)
@@ -122,7 +251,23 @@ def _versions():
 
 
 def machine_key(name, threads=None):
-    """A hash of what a cost depends on: machine, libraries, threads, and the engine's source."""
+    """Return the cache key of a calibration: a hash of what a cost depends on.
+
+    The machine (host, architecture, CPU model, cores), the library versions and, for an
+    engine, the numba threads and the engine's source files (Engine.sources).
+
+    Parameters
+    ----------
+    name : str
+        An engine's name, or ``"process"`` for the process costs.
+    threads : int or None, default None
+        The numba threads (None: the current setting); not used for ``"process"``.
+
+    Returns
+    -------
+    str
+        16 hex digits.
+    """
     parts = [
         str(CACHE_VERSION),
         platform.node(),
@@ -160,8 +305,16 @@ OUTPUT_CODE = (
 
 
 def cpu_seconds():
-    """(busy CPU seconds of the whole machine, CPU seconds of this process and its waited-for
-    children), or None where /proc/stat is missing.  Steal time counts as busy: the hypervisor's."""
+    """Read the CPU seconds of the whole machine and of this process.
+
+    Steal time counts as busy: the hypervisor's.
+
+    Returns
+    -------
+    tuple of float or None
+        (busy CPU seconds of the whole machine, CPU seconds of this process and its
+        waited-for children); None where /proc/stat is missing.
+    """
     try:
         with open("/proc/stat") as f:
             ticks = [int(x) for x in f.readline().split()[1:]]
@@ -174,9 +327,27 @@ def cpu_seconds():
 
 
 def others_busy(before, wall, share=0.2, after=None):
-    """True if, since `before` (a cpu_seconds() reading), other processes used more than `share`
-    of the machine's cores over `wall` seconds.  Without /proc/stat: the 1-minute load average
-    above a third of the cores (which also counts this process's own recent work)."""
+    """Tell whether other processes loaded the machine during a measurement.
+
+    Without /proc/stat: the 1-minute load average above a third of the cores (which also
+    counts this process's own recent work).
+
+    Parameters
+    ----------
+    before : tuple of float or None
+        A `cpu_seconds` reading at the start.
+    wall : float
+        The wall seconds since.
+    share : float, default 0.2
+        The share of the machine's cores other processes may use.
+    after : tuple of float or None, default None
+        The reading at the end (None: read it now).
+
+    Returns
+    -------
+    bool
+        True if other processes used more than `share` of the cores over `wall` seconds.
+    """
     after = cpu_seconds() if after is None else after
     if before is None or after is None:
         try:
@@ -246,9 +417,34 @@ def _load_engine(name, threads, calibrate, notify):
 
 
 def load(engines=None, threads=None, calibrate=True, notify=True):
-    """The cost model of this machine for the named engines (default: all), at `threads` numba
-    threads.  calibrate=False: None unless every part is cached (the dsmc and md commands never
-    calibrate implicitly)."""
+    """Load the cost model of this machine, calibrating what is not cached.
+
+    The process costs and each named engine's constants are read from the cache
+    (`cache_dir`, keyed by `machine_key`), or measured (a few seconds per engine) and cached
+    unless the machine was busy; the baseline then runs again to rescale the predictions.
+
+    Parameters
+    ----------
+    engines : list of str or None, default None
+        The engines to load (None: all registered).
+    threads : int or None, default None
+        The numba threads the steps will run with (None: the current setting).
+    calibrate : bool, default True
+        Measure what is not cached; False: return None unless every part is cached (the
+        dsmc and md commands never calibrate implicitly).
+    notify : bool, default True
+        Say on stderr when calibrating.
+
+    Returns
+    -------
+    CostModel or None
+        The model, with its notes; None if calibrate=False and a part is not cached.
+
+    Raises
+    ------
+    KeyError
+        If an engine name is not registered.
+    """
     names = [e.name for e in registry.engines()] if engines is None else list(engines)
     path = cache_dir() / f"cost-process-{machine_key('process')}.json"
     proc = _cached(path)

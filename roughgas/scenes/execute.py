@@ -4,6 +4,9 @@ Theory steps run here; a simulation step runs on its engine (roughgas.sim.regist
 depends on where or when a step runs: a simulation step's random streams come from
 SimStep.random_seed, a hash of its point, variant and seed number, so the same step gives the
 same rows in this process, a process pool or on a Dask worker.
+
+``EXECUTORS``
+    Theory step type (roughgas.scenes.steps) -> the function that runs it.
 """
 
 import numpy as np
@@ -12,6 +15,8 @@ from .. import theory
 from ..sim import SimStep, registry
 from . import steps as step_types
 from .tables import COEFFICIENT_NAMES, Table
+
+__all__ = ["EXECUTORS", "execute"]
 
 
 def _arrays(points):
@@ -126,7 +131,28 @@ def _simulation(step):
 
 
 def execute(step):
-    """Run one step; returns {table name: rows}."""
+    """Run one step, a theory step here or a simulation step on its engine.
+
+    Theory steps are vectorised calls of roughgas.theory (steady states, coefficients,
+    relaxation, time evolution); a simulation step runs on its engine (Engine.execute), its
+    rows ordered by the engine's table schemas.
+
+    Parameters
+    ----------
+    step : object
+        A step of roughgas.scenes.steps or a roughgas.sim.SimStep.
+
+    Returns
+    -------
+    dict
+        {table name: rows}, each row a list in the order of the table's columns
+        (roughgas.scenes.tables.schema).
+
+    Raises
+    ------
+    roughgas.sim.SelfCheckError
+        If a simulation's run-time invariant fails.
+    """
     if isinstance(step, SimStep):
         return _simulation(step)
     return EXECUTORS[type(step)](step)

@@ -1,4 +1,12 @@
-"""PNG figures of scene results (matplotlib, the optional 'plot' extra)."""
+"""PNG figures of scene results (matplotlib, the optional 'plot' extra).
+
+``AVAILABLE``
+    Whether matplotlib imports: without it a run writes no figure.
+``STYLE``
+    (method, coefficients) -> the line style of a theory curve.
+``LABEL``
+    Column -> its axis label.
+"""
 
 from pathlib import Path
 
@@ -6,6 +14,8 @@ import numpy as np
 
 from ..atomic import replacing
 from .tables import COEFFICIENT_NAMES, columns
+
+__all__ = ["AVAILABLE", "LABEL", "STYLE", "draw"]
 
 try:  # the optional 'plot' extra
     import matplotlib
@@ -297,7 +307,25 @@ def _packing(scene, results, fig):
 
 
 def draw(scene, results, out_dir):
-    """Draw the scene's figure into out_dir; returns the PNG paths."""
+    """Draw the scene's figure into out_dir.
+
+    The kind of the scene's [plot] (lines, maps, series, coefficients, histogram, ratio,
+    packing) from the tables of its results; needs matplotlib (AVAILABLE).
+
+    Parameters
+    ----------
+    scene : roughgas.scenes.scene.Scene
+        The scene.
+    results : dict
+        Its results, in the form of results.json (``tables``: {name: {"columns", "rows"}}).
+    out_dir : str or pathlib.Path
+        The folder to write into.
+
+    Returns
+    -------
+    list of pathlib.Path
+        The PNG written (atomically), named after the scene file.
+    """
     kind = scene.plot.kind
     fig = plt.figure(
         figsize=(6, 4.5) if kind not in ("map", "map_r", "series", "coefficients", "packing") else (6, 8)

@@ -21,15 +21,16 @@ from . import cost as cost_mod
 from .steps import CoefficientsStep, EvolveStep, Plan, RelaxationStep, SteadyStep
 
 __all__ = [
-    "CoefficientsStep",
-    "EvolveStep",
-    "Plan",
-    "PlanError",
-    "RelaxationStep",
-    "SteadyStep",
     "make",
     "quick",
     "schedule",
+    "route_steps",
+    "Plan",
+    "PlanError",
+    "SteadyStep",
+    "CoefficientsStep",
+    "RelaxationStep",
+    "EvolveStep",
 ]
 
 # Theory steps take milliseconds; these orders of magnitude only rank them in the plan.
@@ -40,12 +41,38 @@ MIN_WINDOW = 20.0
 
 
 class PlanError(ValueError):
-    """The scene's accuracy target cannot be met (within max_seconds, memory, or at all)."""
+    """The scene's accuracy target cannot be met: within max_seconds, in memory, or at all.
+
+    A ValueError, so ``python -m roughgas plan|run`` exits with status 2 before anything runs.
+    """
 
 
 def route_steps(routes, coefficients=("derived",)):
-    """Steady-state steps of theory routes chosen per point: routes maps a method to the points it
-    answers; each (method, coefficients) is one vectorised call over its own points."""
+    """Return the steady-state steps of theory routes chosen per point.
+
+    Each (method, coefficients) is one vectorised call over its own points; methods without
+    points get no step, and the Sonine closures use the derived coefficients only.
+
+    Parameters
+    ----------
+    routes : dict
+        Method (``"linear"``, ``"exact"``, ``"sonine1"`` .. ``"sonine3"``) -> the points
+        (eps_n, eps_t, q) it answers.
+    coefficients : tuple of str, default ("derived",)
+        ``"derived"`` and/or ``"paper"``.
+
+    Returns
+    -------
+    list of SteadyStep
+        One step per method with points and per coefficients.
+
+    Examples
+    --------
+    >>> from roughgas.scenes import plan
+    >>> steps = plan.route_steps({"linear": [(0.9, 0.5, 0.4)], "exact": []}, ("derived", "paper"))
+    >>> [(s.method, s.coefficients, len(s.points)) for s in steps]
+    [('linear', 'derived', 1), ('linear', 'paper', 1)]
+    """
     steps = []
     for m, points in routes.items():
         points = tuple(points)
@@ -199,7 +226,56 @@ def _priced(step, cost, first=False):
 
 
 def make(scene, cost=None):
-    """The plan of a scene.  cost: a cost.CostModel (default: this machine's, calibrated once)."""
+    """Make the cheapest plan that answers a scene.
+
+    Theory steps first, one vectorised call per (method, coefficients) and observable; then one
+    step per (point, variant, seed) of every simulation section, each with its error budget
+    (roughgas.scenes.budget): given N and tau, the discard is chosen from the theory's
+    relaxation (eqs. (97a), (rel_time)) so that the transient bias stays below a quarter of the
+    standard error; given standard-error targets, N, the window and the discard are chosen
+    at least cost.  Each simulation step is priced by its engine's cost model.  The scene is
+    not changed.
+
+    Parameters
+    ----------
+    scene : roughgas.scenes.scene.Scene
+        The validated scene.
+    cost : roughgas.scenes.cost.CostModel or None, default None
+        The cost model; None: this machine's (roughgas.scenes.cost.load, calibrated once per
+        machine and cached).  Not needed for a theory-only scene.
+
+    Returns
+    -------
+    Plan
+        The steps, the predicted seconds, and warnings where an explicit N and tau cannot keep
+        the error budget.
+
+    Raises
+    ------
+    PlanError
+        If an accuracy target is set at a smooth point (eps_t = 1: no steady r), or the plan
+        is predicted to take longer than accuracy.max_seconds.
+
+    See Also
+    --------
+    quick : The quick preset.
+    schedule : The predicted wall time on several workers.
+
+    Examples
+    --------
+    >>> from roughgas.scenes import plan, scene
+    >>> sc = scene.parse({"gas": {"eps_n": 0.9, "eps_t": [0.0, 0.5], "q": 0.4},
+    ...                   "observe": {"steady": ["cos2"], "relaxation": True},
+    ...                   "theory": {"methods": ["linear", "exact"]}})
+    >>> pl = plan.make(sc)
+    >>> for step in pl.steps:
+    ...     print(step.what)
+    steady_state(method=linear, coefficients=derived) on 2 points
+    steady_state(method=exact, coefficients=derived) on 2 points
+    relaxation (derived) on 2 points
+    >>> pl.simulations(), pl.warnings
+    ([], ())
+    """
     steps, warnings, notes, startup = _theory_steps(scene), [], (), 0.0
     if scene.sims:
         if cost is None:
@@ -221,8 +297,23 @@ def make(scene, cost=None):
 
 
 def quick(plan, cost=None):
-    """The quick preset: each simulator's steps capped at its quick_particles; budgets and times
-    follow, each from its own engine's cost model."""
+    """Apply the quick preset: cap each simulator's steps at its quick_particles.
+
+    The budgets and predicted times follow, each from its own engine's cost model, and a
+    warning per capped (engine, point) gives the new standard errors.
+
+    Parameters
+    ----------
+    plan : Plan
+        A plan of `make`; not changed.
+    cost : roughgas.scenes.cost.CostModel or None, default None
+        The cost model; None: this machine's, if the plan has simulation steps.
+
+    Returns
+    -------
+    Plan
+        The transformed plan.
+    """
     sims = plan.simulations()
     if cost is None and sims:
         cost = cost_mod.load(engines=sorted({s.engine for s in sims}))
@@ -246,12 +337,27 @@ def quick(plan, cost=None):
 
 
 def schedule(plan, workers=1, done=frozenset()):
-    """Predicted wall time of a run on `workers` workers: {"total", "critical_path", "wall", ...}.
+    """Predict the wall time of a plan's run on several workers.
 
-    total: the sum over steps; critical_path: the longest single step; wall: greedy list scheduling
-    of the simulation steps (longest first) over the workers, each worker loading the kernels of
-    the engines it runs, plus the process start-up (once more for the pool) and the theory steps.
-    done: keys of the steps already stored in --out, left out.
+    Greedy list scheduling of the simulation steps (longest first) over the workers, each
+    worker loading the kernels of the engines it runs, plus the process start-up (once more
+    for a pool) and the theory steps.
+
+    Parameters
+    ----------
+    plan : Plan
+        The plan.
+    workers : int, default 1
+        Workers, >= 1.
+    done : set of str, default frozenset()
+        Keys of the steps already stored in --out (roughgas.scenes.runner.stored), left out.
+
+    Returns
+    -------
+    dict
+        ``workers``; ``total``: seconds summed over the steps; ``critical_path``: with the
+        longest single step only; ``wall``: the predicted wall seconds; ``steps_to_run`` and
+        ``steps_done``.
     """
     sims = plan.simulations()
     todo = [s for s in sims if s.key not in done]

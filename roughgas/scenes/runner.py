@@ -33,17 +33,44 @@ from .executors import SerialExecutor
 from .store import StepStore
 from .tables import Table
 
+__all__ = ["run", "make_plan", "stored", "prepare_output", "execute_job", "OutputError", "RunError"]
+
 
 class OutputError(ValueError):
-    """The output folder cannot be written."""
+    """The output folder cannot be written.
+
+    A ValueError naming --out, raised before anything runs (``python -m roughgas run`` exits
+    with status 2).
+    """
 
 
 class RunError(RuntimeError):
-    """Some simulation steps failed; the finished ones are stored in OUT/steps/."""
+    """Some simulation steps failed; the finished ones are stored in OUT/steps/.
+
+    The message lists every failed step with its error; a rerun runs only the missing steps.
+    """
 
 
 def prepare_output(out_dir):
-    """Create out_dir and check that files can be written there (before anything runs)."""
+    """Create the output folder and check that files can be written there.
+
+    Called before anything runs, so a run never computes what it cannot write.
+
+    Parameters
+    ----------
+    out_dir : str or pathlib.Path
+        The output folder; created with its parents if missing.
+
+    Returns
+    -------
+    pathlib.Path
+        The folder.
+
+    Raises
+    ------
+    OutputError
+        Naming --out, if the folder cannot be created or written.
+    """
     out = Path(out_dir)
     try:
         out.mkdir(parents=True, exist_ok=True)
@@ -55,7 +82,29 @@ def prepare_output(out_dir):
 
 
 def make_plan(scene, quick=False, cost=None):
-    """The one planning entry: plan.make, then the quick preset if asked for."""
+    """Make the plan of a scene: roughgas.scenes.plan.make, then the quick preset if asked for.
+
+    The one planning entry of the runner and the CLI.
+
+    Parameters
+    ----------
+    scene : roughgas.scenes.scene.Scene
+        The validated scene.
+    quick : bool, default False
+        Apply the quick preset (roughgas.scenes.plan.quick).
+    cost : roughgas.scenes.cost.CostModel or None, default None
+        The cost model; None: this machine's, for the scene's simulators (calibrated once).
+
+    Returns
+    -------
+    roughgas.scenes.plan.Plan
+        The plan.
+
+    Raises
+    ------
+    roughgas.scenes.plan.PlanError
+        If the scene's accuracy target cannot be met.
+    """
     if scene.sims and cost is None:
         cost = cost_mod.load(engines=[s.engine for s in scene.sims])
     pl = plan_mod.make(scene, cost=cost)
@@ -63,12 +112,39 @@ def make_plan(scene, quick=False, cost=None):
 
 
 def stored(plan, out_dir):
-    """Keys of the plan's simulation steps already stored (reusable) in out_dir."""
+    """Return the keys of the plan's simulation steps already stored, and reusable, in out_dir.
+
+    Parameters
+    ----------
+    plan : roughgas.scenes.plan.Plan
+        The plan.
+    out_dir : str or pathlib.Path or None
+        The output folder; None for none.
+
+    Returns
+    -------
+    set of str
+        The keys (roughgas.sim.SimStep.key) of the stored steps with the same schema and
+        inputs.
+    """
     return StepStore(out_dir).done(plan.simulations()) if out_dir else set()
 
 
 def execute_job(step, threads=None):
-    """What a worker runs: one step with `threads` numba threads; {"tables", "seconds"}."""
+    """Run one step, as a worker does, and time it.
+
+    Parameters
+    ----------
+    step : object
+        A theory step (roughgas.scenes.steps) or a simulation step (roughgas.sim.SimStep).
+    threads : int or None, default None
+        The numba threads for the step (None: leave the process's setting).
+
+    Returns
+    -------
+    dict
+        ``tables``: {table name: rows}; ``seconds``: the step's wall seconds.
+    """
     if threads:
         set_threads(threads)
     t0 = time.perf_counter()
@@ -125,10 +201,67 @@ def _simulate(steps, store, executor, threads, fresh, bar, notes):
 
 
 def run(scene, out_dir, progress=None, plan=None, executor=None, threads=None, fresh=False, quick=False):
-    """Execute the plan of a scene (make_plan(scene, quick) unless given); returns the results.
+    """Run a scene: execute its plan and write results.json, a CSV per table and a figure.
 
-    executor: any concurrent.futures.Executor for the simulation steps (default: this process);
-    threads: numba threads per step; fresh: ignore the steps stored in OUT/steps/.
+    Theory steps run in this process; simulation steps go to the executor, and each one is
+    stored in OUT/steps/ the moment it finishes, so a rerun reuses them and runs only the
+    missing or changed ones.  The tables are merged in plan order: they do not depend on
+    where or in which order the steps ran.  results.json holds no wall time (a rerun of the
+    same plan writes the same bytes); the timings go to OUT/timings.json.  The figure needs
+    matplotlib (the ``plot`` extra).
+
+    Parameters
+    ----------
+    scene : roughgas.scenes.scene.Scene
+        The validated scene.
+    out_dir : str or pathlib.Path
+        The output folder, created if missing.
+    progress : bool or None, default None
+        Show a progress bar over the steps on stderr (None: only on a terminal).
+    plan : roughgas.scenes.plan.Plan or None, default None
+        The plan to run; None: `make_plan` (scene, quick).
+    executor : concurrent.futures.Executor or None, default None
+        Where the simulation steps run (roughgas.scenes.executors); None: this process.
+    threads : int or None, default None
+        The numba threads per simulation step (None: leave each process's setting).
+    fresh : bool, default False
+        Ignore the steps stored in OUT/steps/ and run them again.
+    quick : bool, default False
+        With plan=None: plan with the quick preset.
+
+    Returns
+    -------
+    dict
+        ``scene``, ``note``, ``plan`` (as in results.json) and ``tables`` ({name: {"columns",
+        "rows"}}), with ``timings`` (per step), ``wall_s`` and ``figures`` (the PNG paths).
+
+    Raises
+    ------
+    OutputError
+        If out_dir cannot be written (before anything runs).
+    roughgas.scenes.plan.PlanError
+        If the scene's accuracy target cannot be met (with plan=None).
+    RunError
+        If simulation steps failed (e.g. roughgas.sim.SelfCheckError); the finished ones
+        are stored.
+
+    See Also
+    --------
+    make_plan : The plan it runs by default.
+
+    Examples
+    --------
+    >>> import pathlib, tempfile
+    >>> from roughgas.scenes import runner, scene
+    >>> sc = scene.parse({"gas": {"eps_n": 0.9, "eps_t": [0.0, 0.5], "q": 0.4},
+    ...                   "observe": {"steady": ["cos2"]}}, "cos2.toml")
+    >>> out = pathlib.Path(tempfile.mkdtemp())
+    >>> res = runner.run(sc, out)
+    >>> sorted(p.name for p in out.iterdir() if p.suffix in (".csv", ".json"))
+    ['results.json', 'steady.csv', 'timings.json']
+    >>> steady = res["tables"]["steady"]
+    >>> [round(row[steady["columns"].index("cos2")], 4) for row in steady["rows"]]
+    [0.3271, 0.3297]
     """
     out = prepare_output(out_dir)
     plan = make_plan(scene, quick) if plan is None else plan

@@ -1,5 +1,8 @@
 """Declarative scenes (TOML): the gas, the start, what to observe, the sources, the accuracy.
 
+A scene file has these sections and keys (the scene TOML reference of the docs is generated from
+this table, the constants below and the simulators' registry)::
+
     title = "..."
     [gas]        eps_n, eps_t, q: a number, a list, or {from, to, num[, log]}; they form a grid
     [initial]    r0 (number or "steady"), omega_zero (bool), cos2_0
@@ -20,6 +23,23 @@
                  x, y, by
 
 Every validation error names the offending key and says what is allowed.  A Scene is immutable.
+
+The allowed values:
+
+``STATIC_SECTIONS``
+    The sections beside the simulators' ({section: keys}, None for a top-level key);
+    `sections` adds one per registered simulator, and so does ``SECTIONS``, read like a
+    constant.
+``STEADY``
+    observe.steady: ``"cos2"``, ``"r"``, ``"x"`` (x of eq. (89)).
+``METHODS``
+    theory.methods: ``"linear"``, ``"exact"`` (the paper's routes) and ``"sonine1"`` ..
+    ``"sonine3"`` (the Sonine closure of that level).
+``SERIES``
+    observe.series.quantities: ``"r"``, ``"cos2"``, ``"T"``, ``"R"``.
+``PLOTS``
+    plot.kind: ``"lines"``, ``"map"``, ``"map_r"``, ``"series"``, ``"coefficients"``,
+    ``"histogram"``, ``"ratio"``, ``"packing"``.
 """
 
 import math
@@ -31,6 +51,27 @@ import tomllib
 
 from .. import parameters
 from ..sim import SHARED_KEYS, Section, registry
+
+__all__ = [
+    "parse",
+    "load",
+    "Scene",
+    "Grid",
+    "Initial",
+    "Observe",
+    "Series",
+    "Theory",
+    "Accuracy",
+    "Plot",
+    "SceneError",
+    "sections",
+    "spatial_choices",
+    "STATIC_SECTIONS",
+    "STEADY",
+    "METHODS",
+    "SERIES",
+    "PLOTS",
+]
 
 STATIC_SECTIONS = {
     "title": None,
@@ -50,11 +91,31 @@ PLOTS = ("lines", "map", "map_r", "series", "coefficients", "histogram", "ratio"
 
 
 class SceneError(ValueError):
-    """A scene file is invalid; the message names the key and what is allowed."""
+    """A scene file is invalid: the message names the key and what is allowed.
+
+    A ValueError, so ``python -m roughgas plan|run`` exits with status 2.
+    """
 
 
 def sections():
-    """Every section a scene may have, with its keys: the fixed ones and one per simulator."""
+    """Return every section a scene may have, with its keys.
+
+    The fixed sections (STATIC_SECTIONS) and one per registered simulator, with the shared
+    keys (roughgas.sim.SHARED_KEYS) and the simulator's own.
+
+    Returns
+    -------
+    dict
+        {section: set of keys}, None for a top-level key (title, figure, note).
+
+    Examples
+    --------
+    >>> from roughgas.scenes import scene
+    >>> sorted(scene.sections()["gas"])
+    ['eps_n', 'eps_t', 'q']
+    >>> {"particles", "tau", "discard"} <= scene.sections()["dsmc"]
+    True
+    """
     out = dict(STATIC_SECTIONS)
     for eng in registry.engines():
         out[eng.name] = set(SHARED_KEYS) | set(eng.keys)
@@ -62,7 +123,13 @@ def sections():
 
 
 def spatial_choices():
-    """observe.spatial: the observables only some simulator shows."""
+    """Return the values observe.spatial allows: the observables only some simulator shows.
+
+    Returns
+    -------
+    tuple of str
+        Every registered engine's ``extra_observe`` (the MD's g_contact, pressure, ...).
+    """
     return tuple(k for eng in registry.engines() for k in eng.extra_observe)
 
 
@@ -74,18 +141,45 @@ def __getattr__(name):  # SECTIONS, read like a constant, includes the registere
 
 @dataclass(frozen=True)
 class Grid:
-    """The outer product eps_n x eps_t x q."""
+    """The points of a scene: the outer product eps_n x eps_t x q.
+
+    Parameters
+    ----------
+    eps_n : tuple of float
+        Normal coefficients of restitution, each in [0, 1].
+    eps_t : tuple of float
+        Tangential coefficients of restitution, each in [-1, 1].
+    q : tuple of float
+        Reduced moments of inertia, each > 0.
+    """
 
     eps_n: tuple
     eps_t: tuple
     q: tuple
 
     def arrays(self):
-        """Three flat float arrays over the grid (ij order)."""
+        """Return the grid as three flat arrays, eps_n varying slowest (ij order).
+
+        Returns
+        -------
+        eps_n : numpy.ndarray
+            One value per point.
+        eps_t : numpy.ndarray
+            One value per point.
+        q : numpy.ndarray
+            One value per point.
+        """
         en, et, q = np.meshgrid(self.eps_n, self.eps_t, self.q, indexing="ij")
         return en.ravel(), et.ravel(), q.ravel()
 
     def points(self):
+        """Return the points of the grid, in the order of `arrays`.
+
+        Returns
+        -------
+        list of tuple
+            (eps_n, eps_t, q) per point, as floats.
+        """
         return [tuple(map(float, p)) for p in zip(*self.arrays())]
 
     def __len__(self):
@@ -94,6 +188,20 @@ class Grid:
 
 @dataclass(frozen=True)
 class Initial:
+    """The start of a scene's time evolution and simulations, the [initial] section.
+
+    Parameters
+    ----------
+    r0 : float or str
+        R/T at tau = 0, >= 0, or ``"steady"``: the exact theory's r_inf at each point; 0 with
+        omega_zero.
+    omega_zero : bool
+        Start without spin.
+    cos2_0 : float
+        ``<cos^2 theta>`` at tau = 0 of the theory's evolution, in [0, 1] (1/3: uncorrelated;
+        the simulations always start uncorrelated).
+    """
+
     r0: float | str  # R/T at tau = 0, or "steady" (the exact theory's r_inf)
     omega_zero: bool
     cos2_0: float
@@ -101,12 +209,40 @@ class Initial:
 
 @dataclass(frozen=True)
 class Series:
+    """What observe.series asks for: the times and quantities of the time evolution.
+
+    Parameters
+    ----------
+    tau : tuple of float
+        The times, in collisions per particle, each >= 0.
+    quantities : tuple of str
+        From SERIES: ``"r"``, ``"cos2"``, ``"T"``, ``"R"``.
+    """
+
     tau: tuple
     quantities: tuple
 
 
 @dataclass(frozen=True)
 class Observe:
+    """What a scene observes, the [observe] section.
+
+    Parameters
+    ----------
+    steady : tuple of str
+        Steady-state quantities, from STEADY: ``"cos2"``, ``"r"``, ``"x"``.
+    coefficients : bool
+        The coefficients A ... B1 of eqs. (13), (15)-(18).
+    relaxation : bool
+        The relaxation a0, a1, a2, tau_rel of eqs. (97a), (rel_time).
+    series : Series or None
+        The time evolution, or None.
+    histograms : bool
+        The f(``|cos theta|``) of the speed classes (a simulation measures it).
+    spatial : tuple of str, default ()
+        Observables only some simulator shows (`spatial_choices`).
+    """
+
     steady: tuple
     coefficients: bool
     relaxation: bool
@@ -117,6 +253,19 @@ class Observe:
 
 @dataclass(frozen=True)
 class Theory:
+    """The theory a scene computes, the [theory] section.
+
+    Parameters
+    ----------
+    methods : tuple of str
+        Steady-state routes, from METHODS.
+    coefficients : tuple of str
+        ``"derived"`` (the coefficients derived again) and/or ``"paper"`` (as printed).
+    correlations : tuple of bool
+        For the time evolution: with (True) and/or without (False) the spin-velocity
+        correlation.
+    """
+
     methods: tuple
     coefficients: tuple
     correlations: tuple
@@ -124,18 +273,53 @@ class Theory:
 
 @dataclass(frozen=True)
 class Accuracy:
+    """The accuracy a scene asks for, the [accuracy] section.
+
+    Parameters
+    ----------
+    ode_rtol : float
+        Relative tolerance of the time evolution's ODE solver, in [1e-13, 1e-2].
+    cos2_stderr : float or None, default None
+        Standard-error target of the steady cos2 of a simulation that takes targets, in
+        [1e-9, 1].
+    r_stderr : float or None, default None
+        Standard-error target of the steady r, in [1e-9, 1].
+    max_seconds : float or None, default None
+        Refuse plans predicted to take longer, in [1e-3, 1e7] seconds.
+    """
+
     ode_rtol: float
     cos2_stderr: float | None = None
     r_stderr: float | None = None
     max_seconds: float | None = None
 
     def targets(self):
-        """{"cos2": s, "r": s} for the standard-error targets that are set."""
+        """Return the standard-error targets that are set.
+
+        Returns
+        -------
+        dict
+            {"cos2": stderr, "r": stderr}, only the targets that are set.
+        """
         return {k: v for k, v in (("cos2", self.cos2_stderr), ("r", self.r_stderr)) if v is not None}
 
 
 @dataclass(frozen=True)
 class Plot:
+    """The figure of a scene, the [plot] section.
+
+    Parameters
+    ----------
+    kind : str
+        From PLOTS; by default the first of the scene's observables that has a plot.
+    x : str
+        The x axis, ``"eps_t"`` by default.
+    y : str
+        The quantity plotted (for ``"lines"``: from STEADY or ``"tau_rel"``).
+    by : str
+        The parameter that tells the curves apart, ``"eps_n"`` by default.
+    """
+
     kind: str
     x: str
     y: str
@@ -144,6 +328,34 @@ class Plot:
 
 @dataclass(frozen=True)
 class Scene:
+    """A validated scene: everything the planner needs, immutable.
+
+    Build it with `parse` or `load`.
+
+    Parameters
+    ----------
+    title : str
+        The title (default: the file's stem).
+    path : str
+        The scene file (``"<scene>"`` for a dictionary).
+    grid : Grid
+        The points of [gas].
+    initial : Initial
+        The start.
+    observe : Observe
+        What to observe.
+    theory : Theory
+        The theory to compute.
+    sims : tuple of roughgas.sim.Section
+        One section per simulator the scene calls for, in registry order.
+    accuracy : Accuracy
+        The accuracy asked for.
+    plot : Plot
+        The figure.
+    note : str, default ""
+        A note shown with the figure.
+    """
+
     title: str
     path: str
     grid: Grid
@@ -156,7 +368,18 @@ class Scene:
     note: str = ""
 
     def section(self, name):
-        """The simulation section of that simulator, or None."""
+        """Return the simulation section of a simulator.
+
+        Parameters
+        ----------
+        name : str
+            The simulator's name, e.g. ``"dsmc"``.
+
+        Returns
+        -------
+        roughgas.sim.Section or None
+            Its section, or None if the scene does not call for it.
+        """
         return next((s for s in self.sims if s.engine == name), None)
 
 
@@ -390,7 +613,47 @@ def _plot(pl, observe):
 
 
 def parse(data, path="<scene>"):
-    """Validate a scene dictionary (as loaded from TOML) and return a Scene."""
+    """Validate a scene dictionary, as loaded from TOML, and return its Scene.
+
+    Checks every section and key (the table of the module docstring): unknown ones, values out
+    of range (eps_n, eps_t, q as in roughgas.parameters.check), simulation sections without
+    an observable, accuracy targets without a simulator that takes them, and a plot kind the
+    scene cannot draw.
+
+    Parameters
+    ----------
+    data : dict
+        The scene, as tomllib.loads returns it.
+    path : str or pathlib.Path, default "<scene>"
+        Where it came from: the default title is its stem.
+
+    Returns
+    -------
+    Scene
+        The validated scene.
+
+    Raises
+    ------
+    SceneError
+        On the first invalid entry; the message names the key (e.g. ``gas.eps_t`` or
+        ``observe.steady``) and what is allowed.
+
+    See Also
+    --------
+    load : Read and validate a scene file.
+
+    Examples
+    --------
+    >>> from roughgas.scenes.scene import parse
+    >>> sc = parse({"gas": {"eps_n": 0.9, "eps_t": [0.0, 0.5], "q": 0.4},
+    ...             "observe": {"steady": ["cos2", "r"]}})
+    >>> sc.grid.points(), sc.plot.kind, sc.sims
+    ([(0.9, 0.0, 0.4), (0.9, 0.5, 0.4)], 'lines', ())
+    >>> parse({"gas": {"eps_n": 0.9, "eps_t": 1.5, "q": 0.4}, "observe": {"steady": ["r"]}})
+    Traceback (most recent call last):
+    ...
+    roughgas.scenes.scene.SceneError: gas.eps_t: eps_t must be in [-1, 1]; got ...
+    """
     _check_keys(data)
     if "gas" not in data:
         _err("gas", "required: [gas] with eps_n, eps_t and q")
@@ -419,7 +682,38 @@ def parse(data, path="<scene>"):
 
 
 def load(path):
-    """Read and validate a TOML scene file."""
+    """Read and validate a TOML scene file.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The scene file, e.g. ``scenes/fig02-cos2-eps_t.toml``.
+
+    Returns
+    -------
+    Scene
+        The validated scene; its default title is the file's stem.
+
+    Raises
+    ------
+    SceneError
+        If the file does not exist, is not valid TOML, or is not a valid scene (`parse`).
+
+    See Also
+    --------
+    parse : Validate a scene dictionary.
+
+    Examples
+    --------
+    >>> import pathlib, tempfile
+    >>> from roughgas.scenes.scene import load
+    >>> path = pathlib.Path(tempfile.mkdtemp()) / "my-scene.toml"
+    >>> _ = path.write_text('[gas]\\neps_n = 0.9\\neps_t = {from = -1, to = 1, num = 5}\\nq = 0.4\\n'
+    ...                     '[observe]\\nsteady = ["cos2"]\\n')
+    >>> sc = load(path)
+    >>> sc.title, len(sc.grid), sc.observe.steady
+    ('my-scene', 5, ('cos2',))
+    """
     path = Path(path)
     if not path.is_file():
         raise SceneError(f"{path}: no such scene file")

@@ -10,9 +10,33 @@ from dataclasses import dataclass
 
 from ..sim import SimStep
 
+__all__ = ["CoefficientsStep", "EvolveStep", "Plan", "RelaxationStep", "SteadyStep"]
+
 
 @dataclass(frozen=True)
 class SteadyStep:
+    """The steady state of one theory route on every point of the grid (one vectorised call).
+
+    roughgas.theory.steady_state: r_inf, x_inf of eq. (89) and ``<cos^2 theta>`` of the
+    paper's linear or exact route (eqs. (93)-(96)) or of a Sonine closure.
+
+    Parameters
+    ----------
+    method : str
+        ``"linear"``, ``"exact"`` or ``"sonine1"`` .. ``"sonine3"``.
+    coefficients : str
+        ``"derived"`` or ``"paper"`` (the Sonine closures use the derived ones).
+    points : tuple of tuple
+        The (eps_n, eps_t, q) it answers.
+    predicted_seconds : float
+        Predicted seconds (only ranks the step: theory steps take milliseconds).
+
+    Attributes
+    ----------
+    kind : str
+        ``"theory"``.
+    """
+
     method: str
     coefficients: str
     points: tuple
@@ -21,13 +45,33 @@ class SteadyStep:
 
     @property
     def what(self):
+        """One line that says what the step computes."""
         n = len(self.points)
         return f"steady_state(method={self.method}, coefficients={self.coefficients}) on {n} points"
 
 
 @dataclass(frozen=True)
 class CoefficientsStep:
-    """A..B1 on every point of the grid (one vectorised call)."""
+    """The coefficients A ... B1 of eqs. (13), (15)-(18) on every point of the grid.
+
+    One vectorised call of roughgas.theory.coefficients.
+
+    Parameters
+    ----------
+    coefficients : str
+        ``"derived"`` or ``"paper"``.
+    points : tuple of tuple
+        The (eps_n, eps_t, q) it answers.
+    predicted_seconds : float
+        Predicted seconds (only ranks the step: theory steps take milliseconds).
+
+    Attributes
+    ----------
+    kind : str
+        ``"theory"``.
+    call : str
+        The theory function it calls, ``"coefficients"``.
+    """
 
     coefficients: str
     points: tuple
@@ -37,18 +81,68 @@ class CoefficientsStep:
 
     @property
     def what(self):
+        """One line that says what the step computes."""
         return f"{self.call} ({self.coefficients}) on {len(self.points)} points"
 
 
 @dataclass(frozen=True)
 class RelaxationStep(CoefficientsStep):
-    """a0, a1, a2, tau_rel and x_inf of eq. (97a) on every point (one vectorised call)."""
+    """The relaxation a0, a1, a2 of eq. (97a), tau_rel of eq. (rel_time) and x_inf on every point.
+
+    One vectorised call of roughgas.theory.relaxation; smooth points (eps_t = 1) have no
+    steady state and are left out.
+
+    Parameters
+    ----------
+    coefficients : str
+        ``"derived"`` or ``"paper"``.
+    points : tuple of tuple
+        The (eps_n, eps_t, q) it answers.
+    predicted_seconds : float
+        Predicted seconds (only ranks the step: theory steps take milliseconds).
+
+    Attributes
+    ----------
+    kind : str
+        ``"theory"``.
+    call : str
+        ``"relaxation"``.
+    """
 
     call = "relaxation"
 
 
 @dataclass(frozen=True)
 class EvolveStep:
+    """The time evolution of T, R and ``<cos^2 theta>`` at every point (eqs. (12), (88), (92)).
+
+    One roughgas.theory.evolve per point, with or without the spin-velocity correlation.
+
+    Parameters
+    ----------
+    coefficients : str
+        ``"derived"`` or ``"paper"``.
+    correlations : bool
+        With the correlation (the paper's theory) or without it (x = 0).
+    points : tuple of tuple
+        The (eps_n, eps_t, q) it answers.
+    r0 : tuple of float
+        R/T at tau = 0, one per point.
+    cos2_0 : float
+        ``<cos^2 theta>`` at tau = 0, in [0, 1].
+    taus : tuple of float
+        The times to report, in collisions per particle.
+    rtol : float
+        Relative tolerance of the ODE solver.
+    predicted_seconds : float
+        Predicted seconds (only ranks the step: theory steps take milliseconds).
+
+    Attributes
+    ----------
+    kind : str
+        ``"ode"``.
+    """
+
     coefficients: str
     correlations: bool
     points: tuple
@@ -61,6 +155,7 @@ class EvolveStep:
 
     @property
     def what(self):
+        """One line that says what the step computes."""
         return (
             f"evolve(coefficients={self.coefficients}, correlations={self.correlations})"
             f" for {len(self.points)} parameter points at {len(self.taus)} times"
@@ -69,6 +164,25 @@ class EvolveStep:
 
 @dataclass(frozen=True)
 class Plan:
+    """The plan of a scene: its typed steps, in the order they run, and what it will cost.
+
+    Made by roughgas.scenes.plan.make; immutable (presets such as quick return a new plan).
+
+    Parameters
+    ----------
+    scene : str
+        The scene's title.
+    steps : tuple
+        The theory steps, then the simulation steps (roughgas.sim.SimStep subclasses).
+    startup_seconds : float
+        The process: interpreter, imports, writing the outputs.
+    warnings : tuple of str, default ()
+        Where the plan cannot keep the error budget (a discard too short, a window with few
+        correlation times, the quick preset's smaller N).
+    notes : tuple of str, default ()
+        What the cost model said (rescaled to this machine's speed, a busy calibration).
+    """
+
     scene: str
     steps: tuple
     startup_seconds: float  # the process: interpreter, imports, writing the outputs
@@ -76,14 +190,30 @@ class Plan:
     notes: tuple = ()  # what the cost model said (rescaled to this machine's speed, ...)
 
     def simulations(self):
+        """Return the simulation steps of the plan.
+
+        Returns
+        -------
+        list of roughgas.sim.SimStep
+            The steps that run on a simulator, in plan order.
+        """
         return [s for s in self.steps if isinstance(s, SimStep)]
 
     @property
     def predicted_seconds(self):
+        """Predicted seconds of the whole plan in one process: start-up plus every step."""
         return self.startup_seconds + sum(s.predicted_seconds for s in self.steps)
 
     def public(self):
-        """The plan as printed by `python -m roughgas plan --json`."""
+        """Return the plan as ``python -m roughgas plan --json`` prints it.
+
+        Returns
+        -------
+        dict
+            ``scene``, ``predicted_seconds``, ``startup_seconds``, ``steps`` (kind, what,
+            predicted seconds, and the simulation steps' `roughgas.sim.SimStep.public` or the
+            theory steps' number of points), ``warnings`` and ``notes``.
+        """
         steps = []
         for s in self.steps:
             row = {"kind": s.kind, "what": s.what, "predicted_seconds": s.predicted_seconds}

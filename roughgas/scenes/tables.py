@@ -2,6 +2,14 @@
 
 The theory tables are declared here; a simulator declares its own (Engine.tables), and every
 simulator's steady table starts with the point, its own variant columns, the seed and STEADY_MEANS.
+
+``COEFFICIENT_NAMES``
+    The coefficients of eqs. (13), (15)-(18): A, B, C, A0, B0, C0, A1, B1.
+``POINT``, ``SERIES``, ``STEADY_MEANS``
+    The simulators' shared columns (roughgas.sim.rows).
+``THEORY_SCHEMAS``
+    The columns of the theory tables ``steady``, ``coefficients``, ``relaxation`` and
+    ``series_theory``.
 """
 
 import numpy as np
@@ -43,7 +51,23 @@ THEORY_SCHEMAS = {
 
 
 def schema(name):
-    """The columns of a table: a theory table, or one a simulator declares."""
+    """Return the columns of a table: a theory table, or one a simulator declares.
+
+    Parameters
+    ----------
+    name : str
+        The table's name, e.g. ``"steady"`` or ``"dsmc_steady"``.
+
+    Returns
+    -------
+    tuple of str
+        Its columns.
+
+    Raises
+    ------
+    KeyError
+        If no table has that name; the message lists the tables.
+    """
     if name in THEORY_SCHEMAS:
         return THEORY_SCHEMAS[name]
     for eng in registry.engines():
@@ -54,12 +78,38 @@ def schema(name):
 
 
 class Table:
-    """Rows of one schema; values are plain Python scalars (JSON-ready)."""
+    """The rows of one table, in the order of its schema; values are plain Python scalars.
+
+    Parameters
+    ----------
+    name : str
+        The table's name (its columns are `schema` (name)).
+    rows : list of list or None, default None
+        Rows to start with, already in column order.
+
+    Raises
+    ------
+    KeyError
+        If the table is unknown.
+    """
 
     def __init__(self, name, rows=None):
         self.name, self.columns, self.rows = name, schema(name), list(rows or [])
 
     def add(self, **values):
+        """Append a row given by column.
+
+        Parameters
+        ----------
+        **values
+            One value per column, exactly the table's columns; numpy scalars become Python
+            scalars (JSON-ready).
+
+        Raises
+        ------
+        KeyError
+            If a column is missing or unknown.
+        """
         missing = set(self.columns) - set(values)
         extra = set(values) - set(self.columns)
         if missing or extra:
@@ -67,9 +117,23 @@ class Table:
         self.rows.append([_plain(values[c]) for c in self.columns])
 
     def extend(self, rows):
+        """Append rows already in column order.
+
+        Parameters
+        ----------
+        rows : list of list
+            The rows.
+        """
         self.rows.extend(rows)
 
     def as_dict(self):
+        """Return the table in the form of results.json.
+
+        Returns
+        -------
+        dict
+            ``columns`` and ``rows``.
+        """
         return {"columns": list(self.columns), "rows": self.rows}
 
 
@@ -78,7 +142,25 @@ def _plain(v):
 
 
 def columns(results, name):
-    """{column: numpy array} of a table in results.json form, or None if it has no rows."""
+    """Return a table of results.json as one array per column.
+
+    Parameters
+    ----------
+    results : dict
+        Results in the form of results.json.
+    name : str
+        The table's name.
+
+    Returns
+    -------
+    dict or None
+        {column: numpy.ndarray}; None if the table is absent or has no rows.
+
+    Raises
+    ------
+    ValueError
+        If the stored columns do not match the table's schema.
+    """
     t = results["tables"].get(name)
     if not t or not t["rows"]:
         return None

@@ -10,6 +10,8 @@ from pathlib import Path
 
 from .protocol import Engine
 
+__all__ = ["engines", "get", "register", "unregister"]
+
 _ENGINES = {}
 _FOUND = False
 
@@ -28,7 +30,32 @@ def _discover():
 
 
 def register(engine):
-    """Add an engine (an Engine instance); its name must be new."""
+    """Add an engine to the registry, under its name.
+
+    Registering another instance of the same class again replaces it (a module imported twice);
+    a different engine class under a name that is taken is refused.
+
+    Parameters
+    ----------
+    engine : roughgas.sim.Engine
+        The engine, with a non-empty `name`.
+
+    Returns
+    -------
+    roughgas.sim.Engine
+        The engine itself.
+
+    Raises
+    ------
+    TypeError
+        If it is not an Engine instance with a name.
+    ValueError
+        If another engine class is registered under its name.
+
+    See Also
+    --------
+    unregister : Take an engine out again.
+    """
     if not isinstance(engine, Engine) or not engine.name:
         raise TypeError(f"not an engine with a name: {engine!r}")
     old = _ENGINES.get(engine.name)
@@ -39,16 +66,64 @@ def register(engine):
 
 
 def unregister(name):
+    """Remove the engine of that name from the registry, if there is one.
+
+    Engines found in ``roughgas/<folder>/engine.py`` or $ROUGHGAS_ENGINES come back only in a
+    fresh process.
+
+    Parameters
+    ----------
+    name : str
+        The engine's name.
+    """
     _ENGINES.pop(name, None)
 
 
 def engines():
-    """All engines, in name order."""
+    """Return all engines, in name order.
+
+    The first call finds the engines of ``roughgas/<folder>/engine.py`` and of the modules named
+    in $ROUGHGAS_ENGINES.
+
+    Returns
+    -------
+    list of roughgas.sim.Engine
+        The registered engines, sorted by name.
+
+    Examples
+    --------
+    >>> from roughgas.sim import registry
+    >>> "dsmc" in [e.name for e in registry.engines()]
+    True
+    """
     _discover()
     return [_ENGINES[k] for k in sorted(_ENGINES)]
 
 
 def get(name):
+    """Return the engine of that name.
+
+    Parameters
+    ----------
+    name : str
+        The engine's name, e.g. ``"dsmc"`` or ``"md"``.
+
+    Returns
+    -------
+    roughgas.sim.Engine
+        The registered engine.
+
+    Raises
+    ------
+    KeyError
+        If no engine has that name; the message lists the simulators.
+
+    Examples
+    --------
+    >>> from roughgas.sim import registry
+    >>> registry.get("dsmc").title
+    'DSMC'
+    """
     _discover()
     try:
         return _ENGINES[name]

@@ -1,8 +1,23 @@
 """The table rows every simulator writes the same way: a steady row per step, the requested
-times of its series, and its f(|cos theta|) histograms.  Rows are dicts; the runner orders them
-by the engine's declared schemas (Engine.tables)."""
+times of its series, and its f(``|cos theta|``) histograms.  Rows are dicts; the runner orders
+them by the engine's declared schemas (Engine.tables).
+
+``POINT``
+    The columns of a point: ``eps_n``, ``eps_t``, ``q``.
+``STEADY_MEANS``
+    The columns every simulator's steady row has after the point, its variant and the seed:
+    N, tau, the discard, r and cos2 with their standard errors and transient biases, and the
+    collisions.
+``SERIES``
+    The columns of a series row: ``tau``, ``T``, ``R_over_T0``, ``r``, ``cos2``.
+``HISTOGRAM``
+    The columns of a histogram row: ``class`` (all, fast, slow), ``bin_lo``, ``bin_hi``,
+    ``density``.
+"""
 
 import numpy as np
+
+__all__ = ["HISTOGRAM", "POINT", "SERIES", "STEADY_MEANS", "histogram_rows", "series_rows", "steady_row"]
 
 POINT = ("eps_n", "eps_t", "q")
 # the columns every simulator's steady row has (one row per step and seed)
@@ -34,7 +49,21 @@ def _where(step):
 
 
 def steady_row(step, res):
-    """The point, the run and the error budget of one steady step (sim.SimResult res)."""
+    """Return the steady row of one step: the point, the run and its error budget.
+
+    Parameters
+    ----------
+    step : roughgas.sim.SimStep
+        The step that ran (its point, variant, seed, N, discard and budget).
+    res : roughgas.sim.SimResult
+        Its result.
+
+    Returns
+    -------
+    dict
+        The POINT columns, the step's VARIANT fields, ``seed`` and the STEADY_MEANS columns;
+        ``r_bias`` and ``cos2_bias`` are the budget's transient biases (None without one).
+    """
     bias = {b.quantity: b.bias for b in step.budget}
     return {
         **_where(step),
@@ -52,7 +81,24 @@ def steady_row(step, res):
 
 
 def series_rows(step, res):
-    """The requested tau of the run's series (linear interpolation between samples)."""
+    """Return the series rows of one step at its requested times.
+
+    T, R/T(0), r and cos2 are interpolated linearly between the sampling instants; times past
+    the end of the run are left out.
+
+    Parameters
+    ----------
+    step : roughgas.sim.SimStep
+        The step that ran; ``step.series`` holds the requested tau values.
+    res : roughgas.sim.SimResult
+        Its result, with a series.
+
+    Returns
+    -------
+    list of dict
+        One row per requested tau: the POINT columns, the VARIANT fields, ``seed`` and the
+        SERIES columns.
+    """
     s, rows = res.series, []
     for tau in step.series:
         if tau <= s["tau"][-1]:
@@ -65,7 +111,24 @@ def series_rows(step, res):
 
 
 def histogram_rows(step, res):
-    """f(|cos theta|) densities per class and bin (sim.histograms at the end of the run)."""
+    """Return the histogram rows of one step: f(``|cos theta|``) per class and bin.
+
+    The densities of eq. (angular_dist) folded onto ``|cos theta|``, each class normalised to
+    integrate to 1 over [0, 1] (roughgas.sim.histograms at the end of the run).
+
+    Parameters
+    ----------
+    step : roughgas.sim.SimStep
+        The step that ran.
+    res : roughgas.sim.SimResult
+        Its result, with histograms.
+
+    Returns
+    -------
+    list of dict
+        One row per class (all, fast, slow) and bin: the POINT columns, the VARIANT fields,
+        ``seed`` and the HISTOGRAM columns.
+    """
     h, rows = res.histograms, []
     width = np.diff(h["edges"])
     for cls in ("all", "fast", "slow"):

@@ -1,8 +1,18 @@
 """The numba threads of this process: what a simulation step runs on."""
 
+__all__ = ["get_threads", "set_threads"]
+
 
 def set_threads(threads):
-    """numba threads of this process (no-op without numba)."""
+    """Set the numba threads of this process.
+
+    Clipped to [1, NUMBA_NUM_THREADS]; without numba nothing happens.
+
+    Parameters
+    ----------
+    threads : int
+        The number of threads wanted.
+    """
     try:
         import numba
     except ImportError:
@@ -11,7 +21,13 @@ def set_threads(threads):
 
 
 def get_threads():
-    """numba threads of this process (1 without numba)."""
+    """Return the numba threads of this process.
+
+    Returns
+    -------
+    int
+        The current number of numba threads; 1 without numba.
+    """
     try:
         import numba
     except ImportError:
