@@ -50,7 +50,7 @@ numpydoc_xref_param_type = False
 # numpydoc validation: off until the docstrings are numpydoc-clean (others are rewriting them).
 # ROUGHGAS_DOCS_STRICT=1 turns it on, and also lets docutils' complaints about docstrings through
 # (otherwise docs/_ext/roughgas_docs.py demotes warnings located in docstrings to messages).
-STRICT_DOCSTRINGS = os.environ.get("ROUGHGAS_DOCS_STRICT", "") == "1"
+STRICT_DOCSTRINGS = os.environ.get("ROUGHGAS_DOCS_STRICT", "1") == "1"
 numpydoc_validation_checks = {"all", "ES01", "EX01", "SA01"} if STRICT_DOCSTRINGS else set()
 API_MODULES = ("roughgas.theory", "roughgas.parameters", "roughgas.coefficients", "roughgas.sonine",
                "roughgas.statistics", "roughgas.collision", "roughgas.dsmc", "roughgas.md", "roughgas.sim",

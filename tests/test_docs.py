@@ -15,7 +15,7 @@ import pytest
 ROOT = Path(__file__).resolve().parent.parent
 DOCS = ROOT / "docs"
 # True once the API docstrings are numpydoc-clean: numpydoc validation on, docstring warnings fail
-STRICT_DOCSTRINGS = False
+STRICT_DOCSTRINGS = True
 
 PAGES = sorted(p for p in DOCS.rglob("*.md") if "_build" not in p.parts)
 EXECUTED = "pycon"

@@ -206,17 +206,64 @@ def simulate(
     cell=None,
     progress=None,
 ):
-    """Run the MD to tau (collisions per particle) and average over [discard, tau].
+    """Run the event-driven MD to tau and average over [discard, tau].
 
-    packing: volume fraction N (4 pi/3) a^3 / V.  observe: steady means to compute, from the
-    DSMC's list ('T', 'R', 'r', 'cos2', 'a20', 'a02', 'a11', 'cw2') and the MD's own: 'pressure'
-    (collisional virial, p/(nT)), 'g_contact' (g(r) at contact, with a full overlap scan),
-    'density' and 'vortex' (smallest-k modes, coarse-box bulk flow), 'chaos' (colliding pairs
-    against molecular chaos).  series: record every `step` in tau; histogram: f(|cos theta|) at
-    the end.  melt: collisions per particle of the elastic melt of the start structure (None:
-    initial.default_melt, 1 + 50 packing); cell: smallest cell side in units of a (None: the
-    cost model of cells.py).  Raises ValueError for bad input and MDSelfCheckError when an
-    invariant fails.
+    N rough inelastic hard spheres in a periodic cube collide by eqs. (1)-(4) with delta of eq.
+    (def_delta) (roughgas.collision.collide_pair, the kernel the DSMC shares). Time is the paper's
+    tau, counted as 2 collisions / N, so transients compare with theory.evolve and the DSMC.
+
+    Parameters
+    ----------
+    eps_n : float
+        Normal coefficient of restitution, in [0, 1].
+    eps_t : float
+        Tangential coefficient of restitution, in [-1, 1] (1 smooth, -1 perfectly rough).
+    q : float
+        Reduced moment of inertia, I = q m a^2, q > 0.
+    particles : int
+        Number of particles N >= 2.
+    packing : float
+        Volume fraction N (4 pi/3) a^3 / V, in (0, 0.45]; the box is at least 3 diameters wide.
+    tau : float
+        Final time, collisions per particle, > 0.
+    discard : float, default 0.0
+        Transient left out of the means, in [0, tau).
+    seed : int, default 0
+        Seed of the run's random stream (one seed gives the same run).
+    r0 : float, default 1.0
+        Initial R/T, >= 0.
+    omega_zero : bool, default False
+        Start with omega = 0 (r0 = 0).
+    observe : tuple of str, default ("r", "cos2")
+        Steady means to compute: the shared ones ('T', 'R', 'r', 'cos2', 'a20', 'a02', 'a11',
+        'cw2') and the MD's own: 'pressure' (collisional virial, p/(nT)), 'g_contact' (g(r) at
+        contact, with a full overlap scan), 'density' and 'vortex' (smallest-k modes, coarse-box
+        bulk flow), 'chaos' (colliding pairs against molecular chaos).
+    series : bool, default False
+        Record the series every `step` in tau.
+    histogram : bool, default False
+        The f(``|cos theta|``) of the speed classes at the end.
+    step : float, default 0.5
+        Tau between two sampling steps, in (0, 10].
+    melt : float or None, default None
+        Collisions per particle of the elastic melt of the start structure (None:
+        initial.default_melt, 1 + 50 packing).
+    cell : float or None, default None
+        Smallest cell side in units of a (None: the cost model of cells.py).
+    progress : bool or None, default None
+        A tqdm bar on stderr (None: on a terminal).
+
+    Returns
+    -------
+    MDResult
+        The means, their errors and the run's diagnostics.
+
+    Raises
+    ------
+    ValueError
+        For bad input, naming the parameter and its range, or without numba.
+    MDSelfCheckError
+        When a run-time invariant (overlap, collapse, conservation, clock) fails.
     """
     gas = Gas.of(eps_n, eps_t, q)  # ValueError naming the parameter
     _check_inputs(particles, tau, discard, step, r0, observe, melt)
