@@ -47,9 +47,9 @@ autosummary_generate = False  # the module pages are written by hand (docs/api/)
 numpydoc_show_class_members = False
 numpydoc_xref_param_type = False
 
-# numpydoc validation: off until the docstrings are numpydoc-clean (others are rewriting them).
-# ROUGHGAS_DOCS_STRICT=1 turns it on, and also lets docutils' complaints about docstrings through
-# (otherwise docs/_ext/roughgas_docs.py demotes warnings located in docstrings to messages).
+# numpydoc validation of every public name, on by default (tests/test_docs.py builds with it);
+# ROUGHGAS_DOCS_STRICT=0 turns it off while drafting (then docs/_ext/roughgas_docs.py demotes
+# warnings located in docstrings to messages).
 STRICT_DOCSTRINGS = os.environ.get("ROUGHGAS_DOCS_STRICT", "1") == "1"
 numpydoc_validation_checks = {"all", "ES01", "EX01", "SA01"} if STRICT_DOCSTRINGS else set()
 API_MODULES = ("roughgas.theory", "roughgas.parameters", "roughgas.coefficients", "roughgas.sonine",
