@@ -183,7 +183,7 @@ def _run_calibrate(args):
     names = args.engines or [e.name for e in registry.engines()]
     for n in names:
         registry.get(n)  # KeyError names the simulators
-    model = cost.load(engines=names, threads=args.threads)
+    model = cost.load(engines=names, threads=args.threads, store_busy=True)
     print(
         f"process: start-up {model.startup:.2f} s, figures {model.output:.2f} s"
         f" (cached in {cost.cache_dir()})"

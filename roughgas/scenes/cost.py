@@ -400,7 +400,7 @@ def _say(notify, text):
         sys.stderr.write(text + "\n")
 
 
-def _load_engine(name, threads, calibrate, notify):
+def _load_engine(name, threads, calibrate, notify, store_busy=False):
     path = cache_dir() / f"cost-{name}-{machine_key(name, threads)}.json"
     data = _cached(path)
     if data is not None:
@@ -409,14 +409,14 @@ def _load_engine(name, threads, calibrate, notify):
         return None
     _say(notify, f"calibrating the {name} cost model on this machine (once, cached in {path.parent}) ...")
     ec = _engine_costs(name, threads)
-    if ec.busy:
+    if ec.busy and not store_busy:
         _say(notify, f"  the machine is busy: the {name} calibration is used but not cached")
     else:
         _store(path, asdict(ec))
     return ec
 
 
-def load(engines=None, threads=None, calibrate=True, notify=True):
+def load(engines=None, threads=None, calibrate=True, notify=True, store_busy=False):
     """Load the cost model of this machine, calibrating what is not cached.
 
     The process costs and each named engine's constants are read from the cache
@@ -434,6 +434,9 @@ def load(engines=None, threads=None, calibrate=True, notify=True):
         dsmc and md commands never calibrate implicitly).
     notify : bool, default True
         Say on stderr when calibrating.
+    store_busy : bool, default False
+        Cache a calibration even if other processes loaded the machine (an explicit
+        `python -m roughgas calibrate`); plans made from it say so in a note.
 
     Returns
     -------
@@ -452,9 +455,9 @@ def load(engines=None, threads=None, calibrate=True, notify=True):
         if not calibrate:
             return None
         proc = _process_costs()
-        if not proc["busy"]:
+        if store_busy or not proc["busy"]:
             _store(path, proc)
-    parts = {n: _load_engine(n, threads, calibrate, notify) for n in names}
+    parts = {n: _load_engine(n, threads, calibrate, notify, store_busy) for n in names}
     if any(p is None for p in parts.values()):
         return None
     model = CostModel(
