@@ -6,7 +6,7 @@ STAMP := $(VENV)/.installed
 export PYTHONHASHSEED := 0
 export PIP_DISABLE_PIP_VERSION_CHECK := 1
 
-.PHONY: regenerate emit compare check test lint format validate bench stability figures docs clean-venv
+.PHONY: regenerate emit compare check test quick lint format validate bench stability figures docs clean-venv
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -34,6 +34,11 @@ check: $(STAMP)
 ## test: the test suite (long validations excluded); freshness of generated/ is one of its tests
 test: $(STAMP)
 	$(BIN)/python -m pytest -m "not validate" -q
+
+## quick: the test suite without the statistical runs (marker 'slow'); the derivation and the cost
+## calibration persist in .cache/tests between runs
+quick: $(STAMP)
+	ROUGHGAS_TEST_CACHE=$(CURDIR)/.cache/tests $(BIN)/python -m pytest -m "not slow and not validate" -q
 
 lint: $(STAMP)
 	$(BIN)/ruff check .

@@ -1,6 +1,11 @@
 """Session set-up: one DSMC cost calibration per session in a private cache folder, and one
 derivation: `python -m derivation check` under another hash seed (freshness and determinism of
-generated/ at once) shares its result with the in-process tests through $DERIVATION_CACHE."""
+generated/ at once) shares its result with the in-process tests through $DERIVATION_CACHE.
+
+With $ROUGHGAS_TEST_CACHE set (`make quick` sets .cache/tests) that folder replaces the session's
+private one and persists between sessions: the derivation pickle is keyed by its source and the
+cost calibration by machine and source, so a warm session reuses both (and the check then renders
+generated/ from the cached derivation instead of deriving it afresh under the other hash seed)."""
 
 import os
 import subprocess
@@ -14,7 +19,12 @@ ROOT = Path(__file__).resolve().parent.parent
 
 @pytest.fixture(scope="session", autouse=True)
 def _private_caches(tmp_path_factory):
-    base = tmp_path_factory.mktemp("roughgas-cache")
+    persistent = os.environ.get("ROUGHGAS_TEST_CACHE")
+    if persistent:
+        base = Path(persistent).resolve()
+        base.mkdir(parents=True, exist_ok=True)
+    else:
+        base = tmp_path_factory.mktemp("roughgas-cache")
     if "ROUGHGAS_CACHE" not in os.environ:  # subprocesses inherit it, so they calibrate at most once
         os.environ["ROUGHGAS_CACHE"] = str(base)
     os.environ.setdefault("DERIVATION_CACHE", str(base / "derive.pickle"))
@@ -24,7 +34,8 @@ def _private_caches(tmp_path_factory):
 @pytest.fixture(scope="session", autouse=True)
 def fresh_check(_private_caches):
     """`python -m derivation check` with PYTHONHASHSEED=12345 (make regenerate uses 0), first of
-    all, so it derives from scratch and the in-process tests reuse its derivation."""
+    all, so it derives (from scratch unless $ROUGHGAS_TEST_CACHE holds the derivation) and the
+    in-process tests reuse its derivation."""
     env = {**os.environ, "PYTHONHASHSEED": "12345"}
     return subprocess.run(
         [sys.executable, "-m", "derivation", "check"], cwd=ROOT, env=env, capture_output=True, text=True

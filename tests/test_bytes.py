@@ -11,7 +11,6 @@ import json
 import os
 import subprocess
 import sys
-from functools import cache
 from pathlib import Path
 
 import numpy as np
@@ -51,8 +50,9 @@ def _evidence(perturb):
         return comparison_report.evidence(SCALE, workers=1), raw
 
 
-@cache
-def _base():
+@pytest.fixture(scope="module")
+def base():
+    """(evidence, raw estimates) unperturbed, shared by the two comparisons."""
     return _evidence(False)
 
 
@@ -73,11 +73,11 @@ def test_every_transcendental_of_the_monte_carlo_is_perturbed():
     assert "log1p" in ufuncs and ufuncs - EXACT <= set(PERTURBED), ufuncs - EXACT - set(PERTURBED)
 
 
-def test_one_ulp_leaves_the_report_bytes(tmp_path):
-    base, raw = _base()
+def test_one_ulp_leaves_the_report_bytes(base, tmp_path):
+    evidence, raw = base
     moved, raw_moved = _evidence(True)
     assert len(raw) == len(raw_moved) and raw != raw_moved  # the perturbation reaches the estimates
-    assert _render(moved, tmp_path / "moved") == _render(base, tmp_path / "base")
+    assert _render(moved, tmp_path / "moved") == _render(evidence, tmp_path / "base")
 
 
 def _best_simd():
@@ -87,7 +87,7 @@ def _best_simd():
     return [f for f in found if f == "X86_V4" or f.startswith("AVX512")] or found[-1:]
 
 
-def test_another_simd_level_leaves_the_report_bytes(tmp_path):
+def test_another_simd_level_leaves_the_report_bytes(base, tmp_path):
     disable = _best_simd()
     if not disable:
         pytest.skip("numpy dispatches to nothing beyond its baseline here")
@@ -100,7 +100,7 @@ def test_another_simd_level_leaves_the_report_bytes(tmp_path):
     assert out.returncode == 0, out.stderr
     got = json.loads(out.stdout)
     assert not set(disable) & set(got["runtime"]["simd_extensions"]["found"])
-    assert _render(got["evidence"], tmp_path / "other") == _render(_base()[0], tmp_path / "base")
+    assert _render(got["evidence"], tmp_path / "other") == _render(base[0], tmp_path / "base")
 
 
 def test_rounding_keeps_the_digits_the_error_supports():

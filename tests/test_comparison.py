@@ -1,7 +1,6 @@
 """Derived results against independent Monte Carlo, and the structure of the comparison report."""
 
 import ast
-import functools
 from pathlib import Path
 
 import pytest
@@ -14,39 +13,43 @@ from verification import comparison_report as report
 
 ROOT = Path(__file__).resolve().parent.parent
 Z = 4.0
+PAPER_AVERAGES = [f"eq:{n}" for n in range(43, 86)] + ["sec:A.2"]  # the tabulated averages, eqs. (43)-(85)
 
 
-@functools.cache
-def _average_rows():
+@pytest.fixture(scope="module")
+def average_rows():
     return comparison.average_rows()
 
 
-@functools.cache
-def _mc_rows():
+@pytest.fixture(scope="module")
+def mc_rows():
     return report.monte_carlo_rows()
 
 
-def test_every_average_agrees_with_monte_carlo():
-    rows = _average_rows()
-    assert len(rows) == 44
-    for row in rows:
+@pytest.mark.slow
+def test_every_average_agrees_with_monte_carlo(average_rows):
+    assert [row["id"] for row in average_rows] == PAPER_AVERAGES  # one row per tabulated average
+    for row in average_rows:
         assert abs(row["monte_carlo"]["z_derived"]) < Z, row["id"]
 
 
-def test_monte_carlo_rejects_the_printed_sec_A2():
-    (row,) = [r for r in _average_rows() if r["id"] == "sec:A.2"]
+@pytest.mark.slow
+def test_monte_carlo_rejects_the_printed_sec_A2(average_rows):
+    (row,) = [r for r in average_rows if r["id"] == "sec:A.2"]
     assert not row["match"] and abs(row["monte_carlo"]["z_paper"]) > Z
 
 
-def test_every_rate_agrees_with_monte_carlo():
-    rows = _mc_rows()
-    assert len({(r["eps_n"], r["eps_t"], r["q"]) for r in rows}) >= 3
-    for row in rows:
+@pytest.mark.slow
+def test_every_rate_agrees_with_monte_carlo(mc_rows):
+    points = {(r["eps_n"], r["eps_t"], r["q"]) for r in mc_rows}
+    assert points == {(en, et, qq) for en, et, qq, _ in report.MC_POINTS} and len(points) >= 3
+    for row in mc_rows:
         assert abs(row["z"]["derived"]) < Z, (row["quantity"], row["eps_t"], row["z"])
 
 
-def test_monte_carlo_resolves_time_unit_and_A1():
-    rows = _mc_rows()
+@pytest.mark.slow
+def test_monte_carlo_resolves_time_unit_and_A1(mc_rows):
+    rows = mc_rows
     # The stated unit tau = omega_E t: printed A, B, C are off by 4/3, visible in dT/dtau.
     t_rows = [r for r in rows if r["quantity"] == "dT/dtau"]
     assert all(abs(r["z"]["paper"]) > Z for r in t_rows)
@@ -55,6 +58,7 @@ def test_monte_carlo_resolves_time_unit_and_A1():
     assert a1 and all(abs(r["z"]["paper_unit_corrected"]) > Z for r in a1)
 
 
+@pytest.mark.slow
 def test_intermediate_expansions_against_monte_carlo():
     for row in comparison.intermediate_rows():
         if "monte_carlo" in row:

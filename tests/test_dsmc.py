@@ -91,6 +91,7 @@ def test_dsmc_same_seed_same_run():
     assert (a.r, a.cos2, a.collisions, a.tau) == (b.r, b.cos2, b.collisions, b.tau)
 
 
+@pytest.mark.slow
 @pytest.mark.skipif(not engines.HAVE_NUMBA, reason="numba not installed")
 def test_numba_and_numpy_agree_statistically():
     out = {}

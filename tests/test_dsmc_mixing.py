@@ -47,6 +47,7 @@ def test_tagged_particles_reach_every_cell(backend, n):
     assert sizes.sum() == n and sizes.min() >= 1 and sizes.max() <= max(2 * n // ncell + 1, 2)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("backend", BACKENDS)
 @pytest.mark.parametrize("n", [2049, 10007, 250001])
 def test_cell_flow_stays_statistical_and_clock_counts_collisions(backend, n):
@@ -93,6 +94,7 @@ def test_clock_check_names_the_cause():
     checks.check_clock(collisions=10**6, particles=40_000, tau=50.2)
 
 
+@pytest.mark.slow
 def test_issue_command_gives_the_converged_r():
     """The issue's reproduction (N = 4e5, tau = 160): before the fix r = 0.33, now r ~ 3.53."""
     res = dsmc.simulate(0.7, 0.5, 0.4, particles=400_000, tau=160, discard=60, seed=11)

@@ -18,6 +18,7 @@ Z = 4.0
 NUMPY = 100_003 if engines.HAVE_NUMBA else None
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("point", [(0.9, -0.5, 0.4), (0.9, 0.0, 0.4)])
 def test_same_steady_state_at_every_size(point):
     rows = [dv.steady_run(point, n, seed=20 + i) for i, n in enumerate((2_000, 20_011, 100_003))]
@@ -33,6 +34,7 @@ def test_same_steady_state_at_every_size(point):
         assert r["bulk_max"] < 3.0, r
 
 
+@pytest.mark.slow
 def test_z_scores_of_repeated_runs_have_unit_variance():
     """120 independent runs at N = 2000: the reported errors describe the scatter.  With ten
     batch means the variance of z was 2.5-4 here (reports/dsmc-validation.md)."""

@@ -1,9 +1,14 @@
 """Simulation steps on any executor: serial, a process pool and a real Dask LocalCluster give the
 same tables; finished steps are stored and reused; a killed run resumes without redoing them; a
-failed step is reported, never dropped."""
+failed step is reported, never dropped.
+
+Every run here is planned with the fixed cost model of conftest.py (`plan_of`): the tables and the
+step keys do not depend on the cost model, and on a busy machine an implicit calibration is not
+cached, so planning with this machine's model would calibrate again (~40 s) at every run."""
 
 import json
 import os
+import pickle
 import shutil
 import signal
 import subprocess
@@ -24,6 +29,7 @@ SCENE = {
     "observe": {"steady": ["cos2", "r"]},
     "dsmc": {"particles": 3001, "tau": 40, "discard": 10},
 }
+POINTS = len(SCENE["gas"]["eps_n"]) * len(SCENE["gas"]["eps_t"])  # one DSMC step each
 
 
 def _tables(out):
@@ -31,43 +37,53 @@ def _tables(out):
 
 
 @pytest.fixture(scope="module")
-def serial(tmp_path_factory):
+def plan_of(fixed_cost):
+    """The plan of a scene, priced by the fixed cost model: no calibration of this machine."""
+    return lambda sc: runner.make_plan(sc, cost=fixed_cost)
+
+
+@pytest.fixture(scope="module")
+def serial(tmp_path_factory, plan_of):
     out = tmp_path_factory.mktemp("serial")
-    runner.run(scene.parse(SCENE), out, progress=False)
+    sc = scene.parse(SCENE)
+    runner.run(sc, out, progress=False, plan=plan_of(sc))
     return out
 
 
-def test_process_pool_gives_identical_tables(serial, tmp_path):
+def test_process_pool_gives_identical_tables(serial, tmp_path, plan_of):
     pool = executors.process_pool(2, threads=1)
+    sc = scene.parse(SCENE)
     try:
-        runner.run(scene.parse(SCENE), tmp_path, progress=False, executor=pool, threads=1)
+        runner.run(sc, tmp_path, progress=False, plan=plan_of(sc), executor=pool, threads=1)
     finally:
         pool.shutdown()
     assert _tables(tmp_path) == _tables(serial)
 
 
-def test_dask_local_cluster_gives_identical_tables(serial, tmp_path):
+def test_dask_local_cluster_gives_identical_tables(serial, tmp_path, plan_of):
     pytest.importorskip("dask.distributed")
     ex, close, n, threads = executors.make(workers=2, dask="local")
+    sc = scene.parse(SCENE)
     try:
         assert n == 2
-        runner.run(scene.parse(SCENE), tmp_path, progress=False, executor=ex, threads=threads)
+        runner.run(sc, tmp_path, progress=False, plan=plan_of(sc), executor=ex, threads=threads)
     finally:
         close()
     assert _tables(tmp_path) == _tables(serial)
 
 
-def test_finished_steps_are_reused_and_changed_steps_rerun(serial, tmp_path):
+def test_finished_steps_are_reused_and_changed_steps_rerun(serial, tmp_path, plan_of):
     sc, out = scene.parse(SCENE), tmp_path / "again"
     shutil.copytree(serial, out)
-    res = runner.run(sc, out, progress=False)  # everything stored: nothing runs again
+    res = runner.run(sc, out, progress=False, plan=plan_of(sc))  # everything stored: nothing runs again
     assert all(t["reused"] for t in res["timings"] if t["kind"] == "dsmc")
     assert _tables(out) == _tables(serial)
     changed = scene.parse({**SCENE, "dsmc": {**SCENE["dsmc"], "eps_t": [-0.5, 0.3]}})
-    res = runner.run(changed, out, progress=False)
+    res = runner.run(changed, out, progress=False, plan=plan_of(changed))
     reused = [t["reused"] for t in res["timings"] if t["kind"] == "dsmc"]
-    assert sorted(reused) == [False, False, True, True]  # eps_t = 0.3 is new at both eps_n
-    fresh = runner.run(sc, out, progress=False, fresh=True)
+    per_eps_t = len(SCENE["gas"]["eps_n"])
+    assert sorted(reused) == [False] * per_eps_t + [True] * per_eps_t  # eps_t = 0.3 is new at every eps_n
+    fresh = runner.run(sc, out, progress=False, plan=plan_of(sc), fresh=True)
     assert not any(t["reused"] for t in fresh["timings"])
 
 
@@ -80,28 +96,33 @@ EXECUTOR_CODE = {
 
 
 @pytest.fixture(scope="module")
-def kill_serial(tmp_path_factory):
+def kill_serial(tmp_path_factory, plan_of):
     out = tmp_path_factory.mktemp("kill-serial")
-    runner.run(scene.parse(KILL_SCENE), out, progress=False)
+    sc = scene.parse(KILL_SCENE)
+    runner.run(sc, out, progress=False, plan=plan_of(sc))
     return out
 
 
 @pytest.mark.slow
 @pytest.mark.parametrize("mode", sorted(EXECUTOR_CODE))
 @pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGKILL], ids=["ctrl-c", "sigkill"])
-def test_an_interrupted_run_keeps_its_finished_steps(kill_serial, tmp_path, mode, sig):
+def test_an_interrupted_run_keeps_its_finished_steps(kill_serial, tmp_path, mode, sig, plan_of):
     """Every executor, serial included, stores each step the moment it finishes: a run stopped by
     Ctrl-C or SIGKILL after its first step keeps it, and the resumed run equals a serial one."""
     if mode == "dask":
         pytest.importorskip("dask.distributed")
+    sc = scene.parse(KILL_SCENE)
+    plan_file = tmp_path.parent / f"{tmp_path.name}.plan.pickle"  # outside the run's folder
+    plan_file.write_bytes(pickle.dumps(plan_of(sc)))
     code = (
-        "import json, sys\nfrom roughgas.scenes import executors, runner, scene\n"
+        "import json, pickle, sys\nfrom roughgas.scenes import executors, runner, scene\n"
         f"sc = scene.parse(json.loads({json.dumps(json.dumps(KILL_SCENE))}))\n"
         f"{EXECUTOR_CODE[mode]}\n"
-        "runner.run(sc, sys.argv[1], progress=False, executor=ex, threads=threads)\n"
+        "with open(sys.argv[2], 'rb') as fh:\n    pl = pickle.load(fh)\n"
+        "runner.run(sc, sys.argv[1], progress=False, plan=pl, executor=ex, threads=threads)\n"
     )
     proc = subprocess.Popen(
-        [sys.executable, "-c", code, str(tmp_path)],
+        [sys.executable, "-c", code, str(tmp_path), str(plan_file)],
         cwd=ROOT,
         start_new_session=True,
         stderr=subprocess.DEVNULL,
@@ -120,27 +141,29 @@ def test_an_interrupted_run_keeps_its_finished_steps(kill_serial, tmp_path, mode
     finished = {p.name for p in steps.glob("*.json")}
     assert len(finished) >= 1, "no step was stored before the interruption"
     assert not (tmp_path / "results.json").exists(), "the run finished before it was interrupted"
-    res = runner.run(scene.parse(KILL_SCENE), tmp_path, progress=False)
+    res = runner.run(sc, tmp_path, progress=False, plan=plan_of(sc))
     reused = sum(t["reused"] for t in res["timings"])
     assert reused >= len(finished) and _tables(tmp_path) == _tables(kill_serial)
 
 
-def test_dask_retries_the_step_of_a_killed_worker(tmp_path):
+@pytest.mark.slow
+def test_dask_retries_the_step_of_a_killed_worker(tmp_path, plan_of):
     """A worker killed while it runs a step: Dask reruns the step elsewhere, nothing is dropped, and
     the tables are those of a serial run."""
     pytest.importorskip("dask.distributed")
     import threading
 
     long = scene.parse({**SCENE, "dsmc": {**SCENE["dsmc"], "tau": 1500}})  # steps of about 0.5 s
-    runner.run(long, tmp_path / "serial", progress=False)
+    runner.run(long, tmp_path / "serial", progress=False, plan=plan_of(long))
     client = executors.dask_client("local", 2)
     killed, done = [], []
     try:
         client.run(executors.set_threads, 1)
         ex = client.get_executor()
+        pl = plan_of(long)
         job = threading.Thread(
             target=lambda: done.append(
-                runner.run(long, tmp_path / "dask", progress=False, executor=ex, threads=1)
+                runner.run(long, tmp_path / "dask", progress=False, plan=pl, executor=ex, threads=1)
             )
         )
         job.start()
@@ -161,9 +184,9 @@ def test_dask_retries_the_step_of_a_killed_worker(tmp_path):
     assert _tables(tmp_path / "dask") == _tables(tmp_path / "serial")
 
 
-def test_a_failed_step_is_reported_and_the_others_kept(tmp_path, monkeypatch):
+def test_a_failed_step_is_reported_and_the_others_kept(tmp_path, monkeypatch, plan_of):
     sc = scene.parse(SCENE)
-    first = next(s for s in runner.make_plan(sc).steps if s.kind == "dsmc")
+    first = next(s for s in plan_of(sc).steps if s.kind == "dsmc")
     eng = registry.get("dsmc")
     real = eng.execute
 
@@ -173,9 +196,9 @@ def test_a_failed_step_is_reported_and_the_others_kept(tmp_path, monkeypatch):
         return real(step)
 
     monkeypatch.setattr(eng, "execute", flaky)
-    with pytest.raises(runner.RunError, match="(?s)1 of 4 simulation steps failed.*worker lost"):
-        runner.run(sc, tmp_path, progress=False)
-    assert len(list((tmp_path / "steps").glob("*.json"))) == 3
+    with pytest.raises(runner.RunError, match=f"(?s)1 of {POINTS} simulation steps failed.*worker lost"):
+        runner.run(sc, tmp_path, progress=False, plan=plan_of(sc))
+    assert len(list((tmp_path / "steps").glob("*.json"))) == POINTS - 1
 
 
 def test_plan_predicts_wall_time_for_workers():

@@ -70,38 +70,53 @@ def _check(fn, ref, values):
             )
 
 
-def test_relations_match_sympy():
+def _draws():
+    """Twenty random (coefficients, r, x, riccati arguments), the same for every function."""
     rng = np.random.default_rng(4)
-    cs = [rel.COEFF_SYMBOLS[k] for k in COEFFICIENT_NAMES]
-    r, x = rel.r, rel.x
-    cases = [
-        (
-            generated.log_rates,
-            _mp({"dlnT": rel.LOG_RATE_T, "dlnR": rel.LOG_RATE_R}, [r, x, *cs[:3]]),
-            3,
-            True,
-        ),
-        (generated.rhs_rx, _mp({"dr": rel.r_rate(), "dx": rel.x_rate()}, [r, x, *cs]), 8, True),
-        (generated.r_inf_linear, _mp({"r": rel.r_inf()}, cs[:3]), 3, None),
-        (generated.x_inf_linear, _mp({"x": rel.x_inf_on_root()}, [r, *cs]), 8, False),
-        (generated.riccati, _mp(rel.riccati(), [r, *cs]), 8, False),
-        (generated.x_regular_start, _mp({"x": rel.x_regular_start()}, cs), 8, None),
-    ]
-    ric = _mp(rel.riccati_stable(), [rel.a0, rel.a1, rel.a2])
+    out = []
     for _ in range(20):
         vals = list(rng.uniform(0.1, 2.0, 8))
         rv, xv = rng.uniform(0.1, 10), rng.uniform(-0.3, 0.3)
-        for fn, ref, n, with_x in cases:
-            lead = [] if with_x is None else ([rv, xv] if with_x else [rv])
-            _check(fn, ref, lead + vals[:n])
-        _check(
-            generated.riccati_solution, ric, [rng.uniform(0.01, 1), rng.uniform(1, 2), rng.uniform(-0.2, 0.2)]
-        )
-    k_lin = _mp({"K0": rel.smooth_limit_K0()}, [eps_n])
-    k_exact = _mp({"K0": rel.smooth_limit_exact()}, [eps_n])
+        out.append((vals, rv, xv, [rng.uniform(0.01, 1), rng.uniform(1, 2), rng.uniform(-0.2, 0.2)]))
+    return out
+
+
+def _coefficient_symbols():
+    return [rel.COEFF_SYMBOLS[k] for k in COEFFICIENT_NAMES]
+
+
+# generated function: (its sympy outputs, its leading variables, how many coefficients follow)
+RELATIONS = {
+    "log_rates": (lambda: {"dlnT": rel.LOG_RATE_T, "dlnR": rel.LOG_RATE_R}, ("r", "x"), 3),
+    "rhs_rx": (lambda: {"dr": rel.r_rate(), "dx": rel.x_rate()}, ("r", "x"), 8),
+    "r_inf_linear": (lambda: {"r": rel.r_inf()}, (), 3),
+    "x_inf_linear": (lambda: {"x": rel.x_inf_on_root()}, ("r",), 8),
+    "riccati": (rel.riccati, ("r",), 8),
+    "x_regular_start": (lambda: {"x": rel.x_regular_start()}, (), 8),
+}
+
+
+@pytest.mark.parametrize("name", sorted(RELATIONS))
+def test_relations_match_sympy(name):
+    outputs, lead, n = RELATIONS[name]
+    ref = _mp(outputs(), [*(getattr(rel, v) for v in lead), *_coefficient_symbols()[:n]])
+    for vals, rv, xv, _ in _draws():
+        _check(getattr(generated, name), ref, [{"r": rv, "x": xv}[v] for v in lead] + vals[:n])
+
+
+def test_riccati_solution_matches_sympy():
+    ric = _mp(rel.riccati_stable(), [rel.a0, rel.a1, rel.a2])
+    for *_, args in _draws():
+        _check(generated.riccati_solution, ric, args)
+
+
+@pytest.mark.parametrize(
+    "name,expr", [("smooth_limit_K0", "smooth_limit_K0"), ("smooth_limit_K0_exact", "smooth_limit_exact")]
+)
+def test_smooth_limit_matches_sympy(name, expr):
+    ref = _mp({"K0": getattr(rel, expr)()}, [eps_n])
     for en in np.linspace(0, 1, 21):
-        _check(generated.smooth_limit_K0, k_lin, [en])
-        _check(generated.smooth_limit_K0_exact, k_exact, [en])
+        _check(getattr(generated, name), ref, [en])
 
 
 def test_r_inf_without_cancellation():

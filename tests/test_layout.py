@@ -46,10 +46,10 @@ def test_imports_follow_the_layout(room):
             assert mod in ALLOWED[room], f"{path.relative_to(ROOT)} imports {mod}"
 
 
-def test_nothing_imports_verification():
-    for room in ("derivation", "generated", "roughgas", "benchmarks"):
-        for path in sorted((ROOT / room).rglob("*.py")):
-            assert "verification" not in set(_imports(path)), path
+@pytest.mark.parametrize("room", ["derivation", "generated", "roughgas", "benchmarks"])
+def test_nothing_imports_verification(room):
+    for path in sorted((ROOT / room).rglob("*.py")):
+        assert "verification" not in set(_imports(path)), path
 
 
 def _module_name(path):

@@ -24,6 +24,8 @@ TOY = {
     "observe": {"steady": ["r", "cos2"]},
     "toy": {"particles": 2001, "tau": 6, "discard": 0, "spread": [1.0, 2.0], "seeds": 2},
 }
+# one run per point, spread and seed
+TOY_RUNS = len(TOY["gas"]["eps_t"]) * len(TOY["toy"]["spread"]) * TOY["toy"]["seeds"]
 
 
 @pytest.fixture
@@ -38,17 +40,16 @@ def test_a_third_simulator_plans_runs_resumes_and_prices_itself(toy_engine, tmp_
     assert [s.engine for s in sc.sims] == ["toy"] and sc.section("toy").get("spread") == (1.0, 2.0)
     model = cost.load(engines=["toy"])  # calibrates the toy on this machine
     steps = plan.make(sc, cost=model).simulations()
-    assert len(steps) == 2 * 2 * 2 and {s.kind for s in steps} == {"toy"}
+    assert len(steps) == TOY_RUNS and {s.kind for s in steps} == {"toy"}
     assert all(
         s.predicted_seconds == pytest.approx(model.step_seconds(s, first=s is steps[0])) for s in steps
     )
     toy_engine.runs.clear()
     res = runner.run(sc, tmp_path, progress=False, plan=plan.make(sc, cost=model))
-    rows = res["tables"]["toy_steady"]["rows"]
-    cols = res["tables"]["toy_steady"]["columns"]
-    assert len(rows) == 8 and len(toy_engine.runs) == 8
-    for r in rows:
-        row = dict(zip(cols, r))
+    table = res["tables"]["toy_steady"]
+    rows = [dict(zip(table["columns"], r)) for r in table["rows"]]
+    assert len(rows) == TOY_RUNS and len(toy_engine.runs) == TOY_RUNS
+    for row in rows:
         assert abs(row["cos2"] - 1 / 3) < 5 * row["cos2_err"] + 1e-12  # free particles: no correlation
         assert abs(row["r"] - row["spread"]) < 5 * row["r_err"]
     toy_engine.runs.clear()
@@ -106,7 +107,7 @@ def test_the_chosen_n_window_and_discard_are_per_step(fixed_cost):
     }
     pl = plan.make(scene.parse(data), cost=fixed_cost)
     rows = [s for s in pl.public()["steps"] if s["kind"] == "dsmc"]
-    assert len({r["particles"] for r in rows}) == 3  # each point its own N
+    assert len({r["particles"] for r in rows}) == len(data["gas"]["eps_t"])  # each point its own N
     for r in rows:
         assert r["target"] == {"cos2": 1e-4} and r["window"] == pytest.approx(r["tau"] - r["discard"])
     assert "chosen" not in pl.public()

@@ -8,7 +8,7 @@ from pathlib import Path
 
 import pytest
 
-from roughgas.scenes import budget, cost, plan, runner, scene
+from roughgas.scenes import budget, cost, plan, runner, scene, tables
 from roughgas.sim import registry
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -20,11 +20,14 @@ def FIXED(fixed_cost):  # noqa: N802 - reads as the constant it is
     return fixed_cost
 
 
-def test_every_figure_has_a_scene(FIXED):
+def test_every_figure_has_a_scene():
     paper = [f"fig{i:02d}" for i in range(1, 11)]  # fig11 on: beyond the paper
     assert [p.name[:5] for p in FIGS][:10] == paper
-    for p in FIGS:
-        assert plan.make(scene.load(p), cost=FIXED).steps
+
+
+@pytest.mark.parametrize("path", FIGS, ids=[p.stem for p in FIGS])
+def test_every_scene_plans(path, FIXED):
+    assert plan.make(scene.load(path), cost=FIXED).steps
 
 
 @pytest.mark.parametrize("num", [1, 4, 5, 6, 9])
@@ -37,7 +40,8 @@ def test_theory_only_figures_plan_no_dsmc(num):
 def test_plan_is_minimal(FIXED):
     base = {"gas": {"eps_n": 0.9, "eps_t": [0.0, 0.5], "q": 0.4}, "observe": {"steady": ["cos2"]}}
     steps = plan.make(scene.parse(base)).steps
-    assert [s.kind for s in steps] == ["theory"] and len(steps[0].points) == 2  # one vectorised call
+    (theory,) = steps
+    assert theory.kind == "theory" and len(theory.points) == len(base["gas"]["eps_t"])  # one vectorised call
     with_dsmc = {**base, "dsmc": {"eps_t": 0.5, "particles": 1000, "tau": 2}}
     steps = plan.make(scene.parse(with_dsmc), cost=FIXED).steps
     assert [s.kind for s in steps] == ["theory", "dsmc"]  # steady only: no series, no histograms
@@ -54,10 +58,11 @@ def test_seeds_are_independent_steps_with_stable_keys(FIXED):
         "dsmc": {"particles": 1000, "tau": 30, "seeds": 3},
     }
     steps = [s for s in plan.make(scene.parse(data), cost=FIXED).steps if s.kind == "dsmc"]
-    assert len(steps) == 6 and len({s.key for s in steps}) == 6
+    runs = len(data["gas"]["eps_t"]) * data["dsmc"]["seeds"]  # grid points times seeds
+    assert len(steps) == runs and len({s.key for s in steps}) == runs
     again = [s for s in plan.make(scene.parse(data), cost=FIXED).steps if s.kind == "dsmc"]
     assert [s.key for s in steps] == [s.key for s in again]
-    assert len({s.random_seed for s in steps}) == 6
+    assert len({s.random_seed for s in steps}) == runs
 
 
 def test_quick_is_a_transform_of_the_plan(FIXED):
@@ -144,7 +149,8 @@ kind = "lines"
     assert "wall_s" not in (tmp_path / "out" / "results.json").read_text()  # no machine-dependent bytes
     saved = json.loads((tmp_path / "out" / "results.json").read_text())
     assert saved["plan"]["steps"][0]["kind"] == "theory"
-    row = dict(zip(saved["tables"]["dsmc_steady"]["columns"], saved["tables"]["dsmc_steady"]["rows"][0]))
+    dsmc_steady = saved["tables"]["dsmc_steady"]
+    (row,) = [dict(zip(dsmc_steady["columns"], r)) for r in dsmc_steady["rows"]]  # one point, one seed
     assert row["discard"] >= 10 and row["r_bias"] is not None and row["r_err"] > 0
     assert (tmp_path / "out" / "steady.csv").is_file() and (tmp_path / "out" / "mine.png").is_file()
     assert not list((tmp_path / "out").glob(".*.tmp"))  # atomic writes leave no temporaries
@@ -261,10 +267,9 @@ def test_md_runs_only_when_asked_for(tmp_path, FIXED):
     assert len(steps) == 1 and steps[0].packing == 0.0146 and steps[0].spatial == ("g_contact", "chaos")
     small = {**spatial, "md": {"particles": 601, "packing": [0.05, 0.1], "tau": 6, "discard": 2}}
     res = runner.run(scene.parse(small), tmp_path, progress=False)
-    rows = res["tables"]["md_steady"]["rows"]
-    cols = res["tables"]["md_steady"]["columns"]
-    assert [r[cols.index("packing")] for r in rows] == [0.05, 0.1]
-    assert all(r[cols.index("g_contact")] > 1.0 and r[cols.index("chaos_gn")] > 0 for r in rows)
+    md = tables.columns(res, "md_steady")
+    assert list(md["packing"]) == small["md"]["packing"]
+    assert all(md["g_contact"] > 1.0) and all(md["chaos_gn"] > 0)
     with pytest.raises(scene.SceneError, match="md.packing"):
         scene.parse({**small, "md": {"packing": 0.7}})
 

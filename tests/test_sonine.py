@@ -22,19 +22,19 @@ def derived():
     return derive()[0]
 
 
-def test_free_symbols_are_declared():
-    for level in (1, 2, 3, "paper"):
-        allowed = {eta_n, eta_t, q, r, *sonine.unknowns(level)}
-        for name, expr in sonine.evolution(level).items():
-            assert expr.free_symbols <= allowed, (level, name)
-        eps = sonine.evolution(level, eps=True)["dr"].free_symbols
-        assert eps <= {
-            sp.Symbol("eps_n", real=True),
-            sp.Symbol("eps_t", real=True),
-            q,
-            r,
-            *sonine.unknowns(level),
-        }
+@pytest.mark.parametrize("level", [1, 2, 3, "paper"])
+def test_free_symbols_are_declared(level):
+    allowed = {eta_n, eta_t, q, r, *sonine.unknowns(level)}
+    for name, expr in sonine.evolution(level).items():
+        assert expr.free_symbols <= allowed, (level, name)
+    eps = sonine.evolution(level, eps=True)["dr"].free_symbols
+    assert eps <= {
+        sp.Symbol("eps_n", real=True),
+        sp.Symbol("eps_t", real=True),
+        q,
+        r,
+        *sonine.unknowns(level),
+    }
 
 
 def test_basis_is_orthogonal_and_coefficients_are_moments():
@@ -104,14 +104,14 @@ def test_van_noije_ernst_smooth_limit():
     assert sp.simplify(zeta2 / zeta2.subs(sonine.a20, 0) - (1 + 3 * sonine.a20 / 32) ** 2) == 0
 
 
-def test_maxwellian_rates_and_elastic_rough_fixed_point(derived):
+@pytest.mark.parametrize("level", [1, 2, 3])
+def test_maxwellian_rates_and_elastic_rough_fixed_point(derived, level):
     A, B, C = derived["A"], derived["B"], derived["C"]
-    for level in (1, 2, 3):
-        ev = sonine.evolution(level)
-        assert sp.simplify(ev["dlnT"].subs(ZERO) - (-A + B * r)) == 0
-        assert sp.simplify(ev["dlnR"].subs(ZERO) - (B / r - C)) == 0
-        elastic = {eta_n: 1, eta_t: q / (1 + q), r: 1, **ZERO}
-        assert all(sp.simplify(v.subs(elastic)) == 0 for v in ev.values())
+    ev = sonine.evolution(level)
+    assert sp.simplify(ev["dlnT"].subs(ZERO) - (-A + B * r)) == 0
+    assert sp.simplify(ev["dlnR"].subs(ZERO) - (B / r - C)) == 0
+    elastic = {eta_n: 1, eta_t: q / (1 + q), r: 1, **ZERO}
+    assert all(sp.simplify(v.subs(elastic)) == 0 for v in ev.values())
 
 
 def test_paper_closure_reproduces_eqs_88_92(derived):
@@ -194,23 +194,22 @@ def test_pair_integrals_are_exchange_symmetric():
     assert got[(1, 2)] == got[(2, 1)] and got[(1, 3)] == got[(3, 1)]
 
 
-def test_coefficient_form_matches_evolution():
-    terms = sonine.closure(3)[0]
-    form = sonine.coefficient_form(3)
-    ev = sonine.evolution(3)
-    for name in ("dlnT", "da02", "db10"):
-        total = sum(
-            c * sp.Mul(*(sonine.COEFFICIENTS[t] ** e for t, e in zip(terms, key)))
-            for key, c in form[name].items()
-        )
-        assert sp.expand(total - ev[name]) == 0
+@pytest.mark.parametrize("name", ["dlnT", "da02", "db10"])
+def test_coefficient_form_matches_evolution(name):
+    terms, _weight, _order = sonine.closure(3)
+    form = sonine.coefficient_form(3)[name]
+    total = sum(
+        c * sp.Mul(*(sonine.COEFFICIENTS[t] ** e for t, e in zip(terms, key))) for key, c in form.items()
+    )
+    assert sp.expand(total - sonine.evolution(3)[name]) == 0
 
 
 @pytest.mark.parametrize("level", [1, 2, 3])
 def test_collision_integrals_against_monte_carlo_quick(level):
     rows = se.mc_evidence(levels=(level,), points=se.MC_POINTS[:1], samples=400_000, chunks=20, seed=3)
-    worst = max(abs(row[6]) for row in rows)
-    assert worst < 5, [row for row in rows if abs(row[6]) >= 5]
+    z = {quantity: score for _level, _point, quantity, _exact, _mc, _err, score in rows}
+    assert len(z) == len(rows) > 0  # one row per quantity
+    assert max(map(abs, z.values())) < 5, {k: v for k, v in z.items() if abs(v) >= 5}
 
 
 def test_steady_state_matches_dsmc_where_the_closure_holds():
@@ -230,4 +229,7 @@ def test_quasi_smooth_region_has_no_physical_root():
 @pytest.mark.validate
 def test_collision_integrals_against_monte_carlo_full():
     rows = se.mc_evidence()
-    assert max(abs(row[6]) for row in rows) < 5
+    z = {(level, point, quantity): score for level, point, quantity, _exact, _mc, _err, score in rows}
+    assert len(z) == len(rows)  # one row per level, point and quantity
+    assert {(level, point) for level, point, _ in z} == {(lv, p) for lv in (1, 2, 3) for p in se.MC_POINTS}
+    assert max(map(abs, z.values())) < 5, {k: v for k, v in z.items() if abs(v) >= 5}

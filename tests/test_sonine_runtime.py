@@ -32,18 +32,23 @@ def test_emitted_rates_equal_the_derivation(level):
             assert got[k] == pytest.approx(want, rel=1e-12, abs=1e-13), (level, k)
 
 
-@pytest.mark.parametrize("level", [1, 2, 3])
-def test_steady_state_against_an_independent_root_finder(level):
+@pytest.fixture(scope="module", params=[1, 2, 3], ids=lambda level: f"level{level}")
+def vectorised(request):
+    """(level, the steady states of every point of POINTS from one vectorised call)."""
     en, et, qq = (np.array(v) for v in zip(*POINTS))
-    ss = sonine.steady_state(en, et, qq, level=level)
-    assert np.all(ss.physical) and np.all(ss.residual < 1e-9)
-    for i, p in enumerate(POINTS):
-        eta = tuple(float(v) for v in parameters.etas(*p))
-        y0 = np.r_[ss.log_r[i], [ss[t][i] for t in sonine.TERMS[level]]] * (1 + 1e-3)
-        sol = root(lambda y, eta=eta: sonine.rates(level, *eta, y[0], y[1:]), y0, tol=1e-14)
-        assert np.max(np.abs(sol.fun)) < 1e-12, sol.message
-        assert sol.x[0] == pytest.approx(ss.log_r[i], abs=1e-9)
-        assert sol.x[1:] == pytest.approx([ss[t][i] for t in sonine.TERMS[level]], abs=1e-9)
+    return request.param, sonine.steady_state(en, et, qq, level=request.param)
+
+
+@pytest.mark.parametrize("i", range(len(POINTS)), ids=[str(p) for p in POINTS])
+def test_steady_state_against_an_independent_root_finder(vectorised, i):
+    level, ss = vectorised
+    assert ss.physical[i] and ss.residual[i] < 1e-9
+    eta = tuple(float(v) for v in parameters.etas(*POINTS[i]))
+    y0 = np.r_[ss.log_r[i], [ss[t][i] for t in sonine.TERMS[level]]] * (1 + 1e-3)
+    sol = root(lambda y: sonine.rates(level, *eta, y[0], y[1:]), y0, tol=1e-14)
+    assert np.max(np.abs(sol.fun)) < 1e-12, sol.message
+    assert sol.x[0] == pytest.approx(ss.log_r[i], abs=1e-9)
+    assert sol.x[1:] == pytest.approx([ss[t][i] for t in sonine.TERMS[level]], abs=1e-9)
 
 
 def test_long_evolution_reaches_the_steady_state():
@@ -79,17 +84,17 @@ def test_no_physical_root_is_a_clear_error():
         theory.evolve(0.9, 0.0, 0.4, r0=0.0, tau=[1.0], level=1)
 
 
+@pytest.mark.parametrize("point", POINTS[:2])
 @pytest.mark.parametrize("level", [1, 3])
-def test_runtime_and_prototype_solvers_agree(level):
+def test_runtime_and_prototype_solvers_agree(level, point):
     """Two routes: emitted code with pseudo-transient continuation, and lambdified sympy with
     integration then Newton (verification/sonine_evidence.py)."""
     from verification import sonine_solver as solver
 
-    for p in POINTS[:2]:
-        fast = sonine.steady_state(*p, level=level)
-        slow = solver.steady_state(*p, level)
-        assert slow["ok"] and float(fast.r) == pytest.approx(slow["r"], rel=1e-8)
-        assert float(fast.cos2) == pytest.approx(slow["cos2"], abs=1e-10)
+    fast = sonine.steady_state(*point, level=level)
+    slow = solver.steady_state(*point, level)
+    assert slow["ok"] and float(fast.r) == pytest.approx(slow["r"], rel=1e-8)
+    assert float(fast.cos2) == pytest.approx(slow["cos2"], abs=1e-10)
 
 
 def test_a_runaway_is_flagged_not_a_silent_nan():

@@ -1,8 +1,6 @@
 """Hard cases against mpmath (derivation/stability.py), properties over the whole parameter box,
 and bad input for every public function."""
 
-import functools
-
 import numpy as np
 import pytest
 from hypothesis import given, settings
@@ -11,26 +9,30 @@ from hypothesis import strategies as st
 from roughgas import coefficients, dsmc, theory
 from verification import stability
 
+CASES = stability.cases()  # (category, label, eps_n, eps_t, q, one_minus_eps_t)
 
-@functools.cache
-def _matrix():
-    return [(c, stability.evaluate(c)) for c in stability.cases()]
+
+@pytest.fixture(scope="module", params=CASES, ids=[label for _, label, *_ in CASES])
+def hard_case(request):
+    """(case, {function: (max rel error, note[, errors by output])}), evaluated once per case."""
+    return request.param, stability.evaluate(request.param)
 
 
 @pytest.mark.parametrize(
     "function",
     ["coefficients", "scaled_coefficients", "steady_state[linear]", "steady_state[exact]", "relaxation"],
 )
-def test_hard_cases_against_mpmath(function):
-    bound = stability.BOUNDS.get(function, (stability.RTOL, ""))[0]
-    for case, res in _matrix():
-        assert res[function][0] <= bound, (function, case, res[function])
+def test_hard_cases_against_mpmath(function, hard_case):
+    bound, _why = stability.BOUNDS.get(function, (stability.RTOL, ""))
+    case, res = hard_case
+    worst, *_ = res[function]
+    assert worst <= bound, (function, case, res[function])
 
 
-def test_relaxation_time_and_x_inf_keep_full_precision():
-    for case, res in _matrix():
-        err = res["relaxation"][2]
-        assert err["tau_rel"] <= stability.RTOL and err["x_inf"] <= stability.RTOL, (case, err)
+def test_relaxation_time_and_x_inf_keep_full_precision(hard_case):
+    case, res = hard_case
+    _worst, _note, err = res["relaxation"]
+    assert err["tau_rel"] <= stability.RTOL and err["x_inf"] <= stability.RTOL, (case, err)
 
 
 def test_smooth_limit_against_mpmath():
@@ -51,11 +53,11 @@ def test_r_beyond_float64_raises_clearly():
     assert ss.cos2 == pytest.approx(1 / 3 + float(theory.smooth_limit(0.9)), rel=1e-12)
 
 
-def test_one_minus_eps_t_matches_eps_t():
-    for d in (0.5, 1e-3, 2.0**-30):
-        a = theory.steady_state(0.8, 1.0 - d, 0.4, method="exact")
-        b = theory.steady_state(0.8, None, 0.4, method="exact", one_minus_eps_t=d)
-        assert a.cos2 == pytest.approx(b.cos2, rel=1e-14) and a.log_r == pytest.approx(b.log_r, rel=1e-14)
+@pytest.mark.parametrize("d", [0.5, 1e-3, 2.0**-30])
+def test_one_minus_eps_t_matches_eps_t(d):
+    a = theory.steady_state(0.8, 1.0 - d, 0.4, method="exact")
+    b = theory.steady_state(0.8, None, 0.4, method="exact", one_minus_eps_t=d)
+    assert a.cos2 == pytest.approx(b.cos2, rel=1e-14) and a.log_r == pytest.approx(b.log_r, rel=1e-14)
 
 
 box = st.tuples(st.floats(0, 1), st.floats(-1, 1), st.floats(1e-6, 1e6))

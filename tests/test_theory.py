@@ -35,41 +35,47 @@ def test_linear_r_inf_is_the_uncorrelated_fixed_point(point):
     assert root == pytest.approx(lin.r, rel=1e-12)
 
 
-def test_paper_coefficients_reproduce_printed_eq96():
+@pytest.fixture(scope="module")
+def printed_eq96():
+    """Eq. (96) at r_inf of eq. (93) with the printed coefficients, as an mpmath function of the etas."""
     A, B, C = paper.A, paper.B, paper.C
     rinf = paper.EQ93
     cos2 = paper.EQ96.subs(paper.r, rinf)
     syms = [paper.COEFFICIENTS[k] for k in COEFFICIENT_NAMES]
     abstract = [A, B, C, paper.A0, paper.B0, paper.C0, paper.A1, paper.B1]
     expr = cos2.subs(dict(zip(abstract, syms)))
-    f = sp.lambdify([paper.eta_n, paper.eta_t, paper.q], expr, "mpmath")
-    for en, et, q in POINTS:
-        got = theory.steady_state(en, et, q, coefficients="paper").cos2
-        with mpmath.workdps(40):
-            want = f(
-                (1 + mpmath.mpf(en)) / 2,
-                mpmath.mpf(q) * (1 - mpmath.mpf(et)) / (2 * (1 + mpmath.mpf(q))),
-                mpmath.mpf(q),
-            )
-        assert got == pytest.approx(float(want), rel=1e-12)
+    return sp.lambdify([paper.eta_n, paper.eta_t, paper.q], expr, "mpmath")
 
 
+@pytest.mark.parametrize("point", POINTS)
+def test_paper_coefficients_reproduce_printed_eq96(printed_eq96, point):
+    en, et, q = point
+    got = theory.steady_state(en, et, q, coefficients="paper").cos2
+    with mpmath.workdps(40):
+        want = printed_eq96(
+            (1 + mpmath.mpf(en)) / 2,
+            mpmath.mpf(q) * (1 - mpmath.mpf(et)) / (2 * (1 + mpmath.mpf(q))),
+            mpmath.mpf(q),
+        )
+    assert got == pytest.approx(float(want), rel=1e-12)
+
+
+@pytest.mark.parametrize("method", ["linear", "exact"])
 @pytest.mark.parametrize("q", [0.2, 0.4, 2 / 3, 5.0])
-def test_detailed_balance_at_elastic_rough_point(q):
+def test_detailed_balance_at_elastic_rough_point(q, method):
     """eps_n = 1, eps_t = -1 conserves energy: the Gaussian with r = 1, b = 0 is stationary."""
-    for method in ("linear", "exact"):
-        ss = theory.steady_state(1.0, -1.0, q, method=method)
-        assert ss.r == pytest.approx(1.0, rel=1e-13)
-        assert abs(ss.x) < 1e-13
+    ss = theory.steady_state(1.0, -1.0, q, method=method)
+    assert ss.r == pytest.approx(1.0, rel=1e-13)
+    assert abs(ss.x) < 1e-13
 
 
-def test_steady_state_is_vectorised():
+@pytest.mark.parametrize("method", ["linear", "exact"])
+def test_steady_state_is_vectorised(method):
     en, et = np.meshgrid(np.linspace(0.1, 1, 7), np.linspace(-1, 0.95, 9), indexing="ij")
-    for method in ("linear", "exact"):
-        ss = theory.steady_state(en, et, 0.4, method=method)
-        assert ss.cos2.shape == (7, 9) and ss["r"].shape == (7, 9)
-        single = theory.steady_state(en[3, 4], et[3, 4], 0.4, method=method)
-        assert ss.cos2[3, 4] == pytest.approx(single.cos2, rel=1e-12)
+    ss = theory.steady_state(en, et, 0.4, method=method)
+    assert ss.cos2.shape == en.shape and ss["r"].shape == en.shape
+    single = theory.steady_state(en[3, 4], et[3, 4], 0.4, method=method)
+    assert ss.cos2[3, 4] == pytest.approx(single.cos2, rel=1e-12)
 
 
 @pytest.mark.parametrize("method", ["linear", "exact"])
