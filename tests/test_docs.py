@@ -4,6 +4,7 @@ other code block says it is not executed, and the README's ten-line example is t
 docs/getting-started.md line for line."""
 
 import doctest
+import importlib
 import os
 import re
 import subprocess
@@ -158,3 +159,22 @@ def test_number_checker():
     assert not check("0.2676\n", "0.2677\n", NUMBER)
     assert not check("0.2676\n", "0.26756346\n", 0)
     assert check("(nan, 1.0)\n", "(nan, 1.00000001)\n", NUMBER)
+
+
+API = ["roughgas.theory", "roughgas.parameters", "roughgas.coefficients", "roughgas.sonine",
+       "roughgas.statistics", "roughgas.collision", "roughgas.fixed_point", "roughgas.sim.gas",
+       "roughgas.sim.histograms", "roughgas.sim.initial", "roughgas.sim.registry", "roughgas.dsmc.driver",
+       "roughgas.scenes.scene", "roughgas.scenes.plan", "roughgas.scenes.runner"]  # fmt: skip
+
+
+@pytest.mark.parametrize("name", API)
+def test_docstring_examples_run(name):
+    """The Examples sections of the public modules' docstrings, as doctests with NUMBER."""
+    mod = importlib.import_module(name)
+    flags = doctest.ELLIPSIS | doctest.NORMALIZE_WHITESPACE | NUMBER
+    runner = doctest.DocTestRunner(checker=NumberChecker(), optionflags=flags)
+    tests = doctest.DocTestFinder().find(mod, mod.__name__)
+    assert any(t.examples for t in tests), f"{name} has no examples"
+    for t in tests:
+        runner.run(t)
+    assert runner.failures == 0, f"{runner.failures} of {runner.tries} examples of {name} failed"
