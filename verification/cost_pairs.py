@@ -40,6 +40,20 @@ MD_PAIRS = [
 ]
 
 
+COLUMNS = [
+    ("scene", "scene", ""),
+    ("engine", "engine", ""),
+    ("N", "N", "d"),
+    ("tau", "tau", ".4g"),
+    ("predicted_s", "predicted s", ".3g"),
+    ("actual_s", "measured s", ".3g"),
+    ("ratio", "measured/predicted", ".2f"),
+    ("step_predicted_s", "step predicted s", ".3g"),
+    ("step_actual_s", "step measured s", ".3g"),
+    ("step_ratio", "step ratio", ".2f"),
+]
+
+
 def _dsmc_scene(point, quantity, target):
     return {
         "title": f"cost pair {point} {quantity}_stderr = {target:.3g}",
@@ -133,22 +147,7 @@ def report(progress=print):
         intro=__doc__.split("\n\n", 1)[1].strip() + "\n\nMeasured on this machine; the cost model"
         f" notes: {'; '.join(model.notes) or 'none (the baseline is within 20 % of its calibration)'}.",
     )
-    t = rep.table(
-        "pairs",
-        "Scene runs (each its own process)",
-        [
-            ("scene", "scene", ""),
-            ("engine", "engine", ""),
-            ("N", "N", "d"),
-            ("tau", "tau", ".4g"),
-            ("predicted_s", "predicted s", ".3g"),
-            ("actual_s", "measured s", ".3g"),
-            ("ratio", "measured/predicted", ".2f"),
-            ("step_predicted_s", "step predicted s", ".3g"),
-            ("step_actual_s", "step measured s", ".3g"),
-            ("step_ratio", "step ratio", ".2f"),
-        ],
-    )
+    t = rep.table("pairs", "Scene runs (each its own process)", COLUMNS)
     for r in rows:
         t.add(**r)
     rep.check("median measured/predicted within 1.3x", 1 / 1.3 <= med <= 1.3, f"median {med:.2f}")
