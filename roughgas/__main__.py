@@ -177,13 +177,20 @@ def _calibrate_parser(sub):
     p = sub.add_parser("calibrate", help="measure the simulators' costs on this machine (cached)")
     p.add_argument("--threads", type=cli_scenes.positive_int, default=None, help="numba threads")
     p.add_argument("--engines", nargs="*", default=None, help="simulators (default: all)")
+    p.add_argument("--again", action="store_true", help="measure anew, replacing the cached calibration")
 
 
 def _run_calibrate(args):
     names = args.engines or [e.name for e in registry.engines()]
     for n in names:
         registry.get(n)  # KeyError names the simulators
-    model = cost.load(engines=names, threads=args.threads, store_busy=True)
+    model = cost.load(engines=names, threads=args.threads, store_busy=True, again=args.again)
+    if model.busy:
+        print(
+            "the calibration was taken while the machine was busy: on a quiet machine run"
+            " `python -m roughgas calibrate --again`",
+            file=sys.stderr,
+        )
     print(
         f"process: start-up {model.startup:.2f} s, figures {model.output:.2f} s"
         f" (cached in {cost.cache_dir()})"

@@ -1,4 +1,8 @@
-"""`python -m verification <report> [--out reports]`: write one report (md and json, atomically)."""
+"""`python -m verification <report> [--out reports]`: write one report (md and json, atomically).
+
+`python -m verification atlas [--workers N] [--dask ADDRESS] [--plan]` runs the HCS atlas
+(verification/atlas.py) and writes its reports.
+"""
 
 import argparse
 import importlib
@@ -13,10 +17,15 @@ REPORTS = {
     "sonine": "verification.sonine_evidence",
     "accuracy": "verification.accuracy",
     "cost-pairs": "verification.cost_pairs",
+    "finite-n": "verification.finite_n",
 }
+COMMANDS = {"atlas": "verification.atlas"}  # commands with options of their own
 
 
 def main(argv=None):
+    argv = sys.argv[1:] if argv is None else list(argv)
+    if argv and argv[0] in COMMANDS:
+        return importlib.import_module(COMMANDS[argv[0]]).main(argv[1:])
     p = argparse.ArgumentParser(prog="python -m verification", description=__doc__)
     p.add_argument("report", nargs="+", choices=sorted(REPORTS), help="which report(s) to write")
     p.add_argument("--out", default="reports", help="output folder (default: reports)")

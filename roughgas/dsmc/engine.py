@@ -27,7 +27,17 @@ import numpy as np
 from scipy.optimize import nnls
 
 from ..sim import OBSERVABLES, Engine, SimStep
-from ..sim.rows import HISTOGRAM, POINT, SERIES, STEADY_MEANS, histogram_rows, series_rows, steady_row
+from ..sim.rows import (
+    CUMULANT_COLUMNS,
+    HISTOGRAM,
+    POINT,
+    SERIES,
+    STEADY_MEANS,
+    cumulant_rows,
+    histogram_rows,
+    series_rows,
+    steady_row,
+)
 from ..sim.threads import get_threads, set_threads
 from . import backends
 from .driver import simulate
@@ -105,8 +115,8 @@ class DSMCEngine(Engine):
     """The DSMC behind the engine protocol: the [dsmc] scene section, its steps, cost and tables.
 
     Takes accuracy targets (the planner chooses N, the window and the discard); writes the
-    tables ``dsmc_steady``, ``dsmc_series`` and ``histograms``; its cost model is the one of
-    the module docstring.
+    tables ``dsmc_steady``, ``dsmc_cumulants``, ``dsmc_series`` and ``histograms``; its cost
+    model is the one of the module docstring.
     """
 
     name = "dsmc"
@@ -120,6 +130,7 @@ class DSMCEngine(Engine):
     quick_particles = 100_000
     tables = {
         "dsmc_steady": (*POINT, "seed", *STEADY_MEANS),
+        "dsmc_cumulants": (*POINT, "seed", *CUMULANT_COLUMNS),
         "dsmc_series": (*POINT, "seed", *SERIES),
         "histograms": (*POINT, "seed", *HISTOGRAM),
     }
@@ -225,7 +236,8 @@ class DSMCEngine(Engine):
         Returns
         -------
         dict
-            ``dsmc_steady`` (one row, if the step observes steady means), ``dsmc_series`` and
+            ``dsmc_steady`` (one row, if the step observes steady means), ``dsmc_cumulants``
+            (one row, if it observes a fourth cumulant), ``dsmc_series`` and
             ``histograms`` (if asked for), as lists of row dicts.
 
         Raises
@@ -243,6 +255,8 @@ class DSMCEngine(Engine):
         out = {}
         if step.observe:
             out["dsmc_steady"] = [steady_row(step, res)]
+        if cum := cumulant_rows(step, res):
+            out["dsmc_cumulants"] = cum
         if step.series:
             out["dsmc_series"] = series_rows(step, res)
         if step.histogram:

@@ -11,7 +11,7 @@ from typing import ClassVar
 
 from .. import sim
 from ..sim import Engine, SimStep
-from ..sim.rows import POINT, SERIES, STEADY_MEANS, series_rows, steady_row
+from ..sim.rows import CUMULANT_COLUMNS, POINT, SERIES, STEADY_MEANS, cumulant_rows, series_rows, steady_row
 from . import HAVE_NUMBA, OBSERVABLES, simulate
 
 if HAVE_NUMBA:  # the MD has no numpy fallback: without numba, planning an MD step says so
@@ -80,6 +80,7 @@ class MDEngine(Engine):
     quick_particles = 8000
     tables = {
         "md_steady": (*POINT, "packing", "seed", *STEADY_MEANS, *STEADY_EXTRA),
+        "md_cumulants": (*POINT, "packing", "seed", *CUMULANT_COLUMNS),
         "md_series": (*POINT, "packing", "seed", *SERIES),
     }
 
@@ -133,6 +134,8 @@ class MDEngine(Engine):
             bulk=spatial.get("bulk"),
         )
         out = {"md_steady": [row]}
+        if cum := cumulant_rows(step, res):
+            out["md_cumulants"] = cum
         if step.series:
             out["md_series"] = series_rows(step, res)
         return out

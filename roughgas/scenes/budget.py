@@ -30,6 +30,19 @@ The constants of the budget:
     The relative allowance for the correlation ``|cos2 - 1/3|``, 0.6, plus 5e-4.
 ``RELIABLE_TIMES``
     A window of this many correlation times gives a reliable error bar, 20.
+``FINITE_N_COS2``, ``FINITE_N_R``
+    The finite-N bias bounds: ``|cos2(N) - cos2(inf)| <= FINITE_N_COS2 / N`` and
+    ``|r(N) - r(inf)| <= FINITE_N_R r / (N sqrt(slow))`` for N particles per run, slow the
+    slow relaxation rate (bounds of fits of c / N, ``python -m verification finite-n``,
+    reports/finite-n.md: the r bias grows toward the smooth side as 1 / sqrt(slow)).
+``FINITE_N_SHARE``
+    A standard-error target chooses N so that the finite-N bias is at most this fraction of
+    it, 1/3.
+
+Finite N.  The DSMC samples the Boltzmann equation as N -> infinity; at N particles per run
+its steady means carry a bias of order 1/N, bounded by FINITE_N_COS2 and FINITE_N_R (an
+empirical bound: measured at points down to slow = 4e-4).  It is
+the third term of the total error, and a target sets N >= (bound / target) / FINITE_N_SHARE.
 """
 
 import math
@@ -54,6 +67,11 @@ __all__ = [
     "MODEL_COS2",
     "MODEL_COS2_FLOOR",
     "RELIABLE_TIMES",
+    "FINITE_N_COS2",
+    "FINITE_N_R",
+    "FINITE_N_SHARE",
+    "finite_n_bias",
+    "finite_n_particles",
 ]
 
 QUANTITIES = ("r", "cos2")
@@ -63,6 +81,9 @@ MODEL_R = 0.15  # relative allowance for r_inf(DSMC) - r_inf(theory)
 MODEL_COS2 = 0.6  # relative allowance for the correlation |cos2 - 1/3|
 MODEL_COS2_FLOOR = 5e-4
 RELIABLE_TIMES = 20.0  # a window of this many correlation times gives a reliable error bar
+FINITE_N_COS2 = 0.2  # |cos2(N) - cos2(inf)| <= FINITE_N_COS2 / N (reports/finite-n.md)
+FINITE_N_R = 2.1  # |r(N) - r(inf)| / r <= FINITE_N_R / (N sqrt(slow))
+FINITE_N_SHARE = 1.0 / 3.0  # a target keeps the finite-N bias below this fraction of it
 
 
 @dataclass(frozen=True)
@@ -254,6 +275,47 @@ def stderr(rel, quantity, particles, window):
     return math.sqrt(var1 * rel.tau_int(quantity) / (particles * window))
 
 
+def finite_n_bias(rel, quantity, particles):
+    """Bound the finite-N bias of a steady mean of one run of N particles.
+
+    Parameters
+    ----------
+    rel : Relaxation
+        The point's relaxation (its r_inf and slow rate scale the bound of r).
+    quantity : str
+        ``"r"`` or ``"cos2"``.
+    particles : int or float
+        Particles of the run (per seed), > 0.
+
+    Returns
+    -------
+    float
+        FINITE_N_COS2 / N for cos2, FINITE_N_R r_inf / (N sqrt(slow)) for r.
+    """
+    if quantity == "r":
+        return FINITE_N_R * rel.r_inf / (particles * math.sqrt(rel.slow))
+    return FINITE_N_COS2 / particles
+
+
+def finite_n_particles(rel, targets):
+    """Return the least N per run whose finite-N bias is within FINITE_N_SHARE of every target.
+
+    Parameters
+    ----------
+    rel : Relaxation
+        The point's relaxation.
+    targets : dict
+        Quantity -> the standard-error target.
+
+    Returns
+    -------
+    int
+        The least N (0 without targets).
+    """
+    need = [finite_n_bias(rel, k, 1.0) / (FINITE_N_SHARE * t) for k, t in targets.items()]
+    return math.ceil(max(need, default=0.0))
+
+
 def choose_discard(rel, quantities, particles, window, budget=None):
     """Choose the shortest discard whose transient bias stays within BIAS_SHARE of the error.
 
@@ -320,6 +382,8 @@ class Budget:
         The averaging window.
     reliable : bool
         Whether the window holds >= RELIABLE_TIMES correlation times.
+    finite_n : float, default 0.0
+        The bound on the finite-N bias of one run (`finite_n_bias`).
     """
 
     quantity: str
@@ -328,11 +392,12 @@ class Budget:
     discard: float
     window: float
     reliable: bool  # the window holds >= RELIABLE_TIMES correlation times
+    finite_n: float = 0.0  # the bound on the finite-N bias of one run
 
     @property
     def total(self):
-        """The total error: the standard error and the bias added in quadrature."""
-        return math.hypot(self.stderr, self.bias)
+        """The total error: the standard error and both biases added in quadrature."""
+        return math.sqrt(self.stderr**2 + self.bias**2 + self.finite_n**2)
 
     def as_dict(self):
         """Return the budget as JSON-ready values.
@@ -345,7 +410,7 @@ class Budget:
         return {**self.__dict__, "total": self.total}
 
 
-def budgets(rel, quantities, particles, discard, window):
+def budgets(rel, quantities, particles, discard, window, per_run=None):
     """Return the error budgets of a run's steady quantities.
 
     Parameters
@@ -360,6 +425,8 @@ def budgets(rel, quantities, particles, discard, window):
         The discard.
     window : float
         The averaging window.
+    per_run : int or float or None, default None
+        Particles of one run, for the finite-N bias (None: `particles`).
 
     Returns
     -------
@@ -377,5 +444,6 @@ def budgets(rel, quantities, particles, discard, window):
             discard=discard,
             window=window,
             reliable=window >= RELIABLE_TIMES * rel.tau_int(k),
+            finite_n=finite_n_bias(rel, k, per_run or particles),
         )
     return out

@@ -400,9 +400,9 @@ def _say(notify, text):
         sys.stderr.write(text + "\n")
 
 
-def _load_engine(name, threads, calibrate, notify, store_busy=False):
+def _load_engine(name, threads, calibrate, notify, store_busy=False, again=False):
     path = cache_dir() / f"cost-{name}-{machine_key(name, threads)}.json"
-    data = _cached(path)
+    data = None if again else _cached(path)
     if data is not None:
         return EngineCost(**data)
     if not calibrate:
@@ -416,7 +416,7 @@ def _load_engine(name, threads, calibrate, notify, store_busy=False):
     return ec
 
 
-def load(engines=None, threads=None, calibrate=True, notify=True, store_busy=False):
+def load(engines=None, threads=None, calibrate=True, notify=True, store_busy=False, again=False):
     """Load the cost model of this machine, calibrating what is not cached.
 
     The process costs and each named engine's constants are read from the cache
@@ -437,6 +437,8 @@ def load(engines=None, threads=None, calibrate=True, notify=True, store_busy=Fal
     store_busy : bool, default False
         Cache a calibration even if other processes loaded the machine (an explicit
         `python -m roughgas calibrate`); plans made from it say so in a note.
+    again : bool, default False
+        Measure everything anew, ignoring the cache (`python -m roughgas calibrate --again`).
 
     Returns
     -------
@@ -450,14 +452,14 @@ def load(engines=None, threads=None, calibrate=True, notify=True, store_busy=Fal
     """
     names = [e.name for e in registry.engines()] if engines is None else list(engines)
     path = cache_dir() / f"cost-process-{machine_key('process')}.json"
-    proc = _cached(path)
+    proc = None if again else _cached(path)
     if proc is None:
         if not calibrate:
             return None
         proc = _process_costs()
         if store_busy or not proc["busy"]:
             _store(path, proc)
-    parts = {n: _load_engine(n, threads, calibrate, notify, store_busy) for n in names}
+    parts = {n: _load_engine(n, threads, calibrate, notify, store_busy, again) for n in names}
     if any(p is None for p in parts.values()):
         return None
     model = CostModel(

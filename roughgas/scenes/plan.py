@@ -15,7 +15,7 @@ from dataclasses import replace
 import numpy as np
 
 from .. import theory
-from ..sim import SimStep, registry
+from ..sim import CUMULANTS, SimStep, registry
 from . import budget
 from . import cost as cost_mod
 from .steps import CoefficientsStep, EvolveStep, Plan, RelaxationStep, SteadyStep
@@ -128,7 +128,8 @@ def _for_target(rel, targets, quantities, seeds, eng):
     """(particles per seed, window, discard) meeting the standard-error targets at least cost."""
     window = max(MIN_WINDOW, rel.reliable_window())  # long enough for a reliable error bar
     need = max(budget.stderr(rel, k, 1, 1) ** 2 / s**2 for k, s in targets.items())  # = N window
-    particles = min(max(eng.min_particles, math.ceil(need / window / seeds)), eng.max_particles())
+    floor = max(eng.min_particles, budget.finite_n_particles(rel, targets))
+    particles = min(max(floor, math.ceil(need / window / seeds)), eng.max_particles())
     window = max(window, need / (particles * seeds))
     bias_budget = {k: targets.get(k, budget.stderr(rel, k, particles * seeds, window)) for k in quantities}
     discard = budget.choose_discard(rel, quantities, particles * seeds, window, bias_budget)
@@ -172,25 +173,29 @@ def _runs(scene, sec, eng, warnings):
     """(point, r0, particles, tau, discard, target, budget) of every point of a section."""
     obs = scene.observe
     quantities = tuple(k for k in budget.QUANTITIES if k in obs.steady)
-    targets = scene.accuracy.targets() if eng.targets else {}
+    measured = tuple(k for k in obs.steady if k in CUMULANTS and k in eng.observables)
+    takes = eng.targets and scene.accuracy.asked()
     points = sec.grid.points()
     series_end = max(obs.series.tau) if obs.series is not None else 0.0
     for point, r0 in zip(points, _r0s(scene.initial, points)):
         rough = point[1] < 1.0
         rel = budget.relaxation(point, r0) if quantities and rough else None
+        targets = scene.accuracy.targets(rel.r_inf if rel is not None else None) if takes else {}
         particles, discard = sec.particles, sec.discard or 0.0
         window = sec.tau - discard
-        if targets and rel is None:
+        if takes and rel is None:
             raise PlanError(
-                f"accuracy targets {targets} at {point}: smooth spheres (eps_t = 1) have no steady r"
+                f"accuracy targets {scene.accuracy.asked()} at {point}: smooth spheres (eps_t = 1)"
+                " have no steady r"
             )
         if targets:
             particles, window, discard = _for_target(rel, targets, quantities, sec.seeds, eng)
         elif rel is not None:
             discard, window = _explicit(rel, sec, quantities, warnings, point)
         tau = max(discard + window, series_end)
-        bud = tuple(budget.budgets(rel, quantities, particles * sec.seeds, discard, tau - discard).values())
-        yield point, r0, particles, tau, discard, tuple(sorted(targets.items())), bud, quantities
+        n = particles * sec.seeds
+        bud = tuple(budget.budgets(rel, quantities, n, discard, tau - discard, per_run=particles).values())
+        yield point, r0, particles, tau, discard, tuple(sorted(targets.items())), bud, quantities + measured
 
 
 def _sim_steps(scene, sec, cost, warnings):
@@ -286,7 +291,7 @@ def make(scene, cost=None):
     plan = Plan(scene.title, tuple(steps), startup, tuple(warnings), tuple(notes))
     limit = scene.accuracy.max_seconds
     if limit is not None and plan.predicted_seconds > limit:
-        targets = scene.accuracy.targets()
+        targets = scene.accuracy.asked()
         what = f"accuracy target {targets} " if targets else "the plan "
         biggest = max(plan.simulations(), key=lambda s: s.predicted_seconds, default=None)
         raise PlanError(

@@ -16,9 +16,10 @@ this table, the constants below and the simulators' registry)::
                  relaxation) and the simulator's own keys (the MD's packing: a list sweeps it);
                  observe.spatial = ["g_contact", "pressure", "density", "vortex", "chaos"] asks for
                  what only the MD shows (and adds an MD with its defaults if there is no [md])
-    [accuracy]   ode_rtol; cos2_stderr, r_stderr (standard errors of a simulation that takes
-                 targets, the DSMC: the planner chooses N, the window and the discard) and
-                 max_seconds (refuse plans that cost more)
+    [accuracy]   ode_rtol; cos2_stderr, r_stderr, r_rel_stderr (standard errors, the last
+                 relative to r, of a simulation that takes targets, the DSMC: the planner
+                 chooses N, the window and the discard) and max_seconds (refuse plans that
+                 cost more)
     [plot]       kind = "lines" | "map" | "map_r" | "series" | "coefficients" | "histogram" | "ratio",
                  x, y, by
 
@@ -30,8 +31,12 @@ The allowed values:
     The sections beside the simulators' ({section: keys}, None for a top-level key);
     `sections` adds one per registered simulator, and so does ``SECTIONS``, read like a
     constant.
+``THEORY_STEADY``
+    The steady quantities every theory route gives: ``"cos2"``, ``"r"``, ``"x"``.
 ``STEADY``
-    observe.steady: ``"cos2"``, ``"r"``, ``"x"`` (x of eq. (89)).
+    observe.steady: ``"cos2"``, ``"r"``, ``"x"`` (x of eq. (89)), and the fourth cumulants
+    ``"a20"``, ``"a02"``, ``"a11"``, ``"cw2"`` that only a simulation measures (its
+    ``<engine>_cumulants`` table).
 ``METHODS``
     theory.methods: ``"linear"``, ``"exact"`` (the paper's routes) and ``"sonine1"`` ..
     ``"sonine3"`` (the Sonine closure of that level).
@@ -50,7 +55,7 @@ import numpy as np
 import tomllib
 
 from .. import parameters
-from ..sim import SHARED_KEYS, Section, registry
+from ..sim import CUMULANTS, SHARED_KEYS, Section, registry
 
 __all__ = [
     "parse",
@@ -68,6 +73,7 @@ __all__ = [
     "spatial_choices",
     "STATIC_SECTIONS",
     "STEADY",
+    "THEORY_STEADY",
     "METHODS",
     "SERIES",
     "PLOTS",
@@ -81,10 +87,11 @@ STATIC_SECTIONS = {
     "initial": {"r0", "omega_zero", "cos2_0"},
     "observe": {"steady", "coefficients", "relaxation", "series", "histograms", "spatial"},
     "theory": {"methods", "coefficients", "correlations"},
-    "accuracy": {"ode_rtol", "cos2_stderr", "r_stderr", "max_seconds"},
+    "accuracy": {"ode_rtol", "cos2_stderr", "r_stderr", "r_rel_stderr", "max_seconds"},
     "plot": {"kind", "x", "y", "by"},
 }
-STEADY = ("cos2", "r", "x")
+THEORY_STEADY = ("cos2", "r", "x")  # what every theory route gives
+STEADY = (*THEORY_STEADY, *CUMULANTS)
 METHODS = ("linear", "exact", "sonine1", "sonine2", "sonine3")  # sonineL: the Sonine closure level L
 SERIES = ("r", "cos2", "T", "R")
 PLOTS = ("lines", "map", "map_r", "series", "coefficients", "histogram", "ratio", "packing")
@@ -230,7 +237,8 @@ class Observe:
     Parameters
     ----------
     steady : tuple of str
-        Steady-state quantities, from STEADY: ``"cos2"``, ``"r"``, ``"x"``.
+        Steady-state quantities, from STEADY: ``"cos2"``, ``"r"``, ``"x"`` and the
+        simulations' cumulants ``"a20"``, ``"a02"``, ``"a11"``, ``"cw2"``.
     coefficients : bool
         The coefficients A ... B1 of eqs. (13), (15)-(18).
     relaxation : bool
@@ -286,22 +294,41 @@ class Accuracy:
         Standard-error target of the steady r, in [1e-9, 1].
     max_seconds : float or None, default None
         Refuse plans predicted to take longer, in [1e-3, 1e7] seconds.
+    r_rel_stderr : float or None, default None
+        Relative standard-error target of the steady r (a fraction of r), in [1e-9, 1]; r
+        reaches 10^3 near the smooth limit, where an absolute target cannot be written.
     """
 
     ode_rtol: float
     cos2_stderr: float | None = None
     r_stderr: float | None = None
     max_seconds: float | None = None
+    r_rel_stderr: float | None = None
 
-    def targets(self):
+    def targets(self, r_inf=None):
         """Return the standard-error targets that are set.
+
+        Parameters
+        ----------
+        r_inf : float or None, default None
+            The point's steady r, which turns ``r_rel_stderr`` into an absolute target (None:
+            the relative target is left out).
 
         Returns
         -------
         dict
-            {"cos2": stderr, "r": stderr}, only the targets that are set.
+            {"cos2": stderr, "r": stderr}, only the targets that are set; for r the smaller
+            of ``r_stderr`` and ``r_rel_stderr * r_inf``.
         """
-        return {k: v for k, v in (("cos2", self.cos2_stderr), ("r", self.r_stderr)) if v is not None}
+        out = {k: v for k, v in (("cos2", self.cos2_stderr), ("r", self.r_stderr)) if v is not None}
+        if self.r_rel_stderr is not None and r_inf is not None:
+            out["r"] = min(out.get("r", math.inf), self.r_rel_stderr * r_inf)
+        return out
+
+    def asked(self):
+        """Return the targets as written in the scene: {key: value} of the keys set."""
+        keys = ("cos2_stderr", "r_stderr", "r_rel_stderr")
+        return {k: getattr(self, k) for k in keys if getattr(self, k) is not None}
 
 
 @dataclass(frozen=True)
@@ -315,7 +342,7 @@ class Plot:
     x : str
         The x axis, ``"eps_t"`` by default.
     y : str
-        The quantity plotted (for ``"lines"``: from STEADY or ``"tau_rel"``).
+        The quantity plotted (for ``"lines"``: from THEORY_STEADY or ``"tau_rel"``).
     by : str
         The parameter that tells the curves apart, ``"eps_n"`` by default.
     """
@@ -549,7 +576,7 @@ def _sims(data, grid, observe):
 def _accuracy(acc, sims, observe):
     vals = {"ode_rtol": float(_number("accuracy.ode_rtol", acc.get("ode_rtol", 1e-9), 1e-13, 1e-2))}
     takers = [s.engine for s in sims if registry.get(s.engine).targets]
-    for k in ("cos2_stderr", "r_stderr"):
+    for k in ("cos2_stderr", "r_stderr", "r_rel_stderr"):
         if k in acc:
             vals[k] = float(_number(f"accuracy.{k}", acc[k], 1e-9, 1.0))
             if not takers:
@@ -593,7 +620,8 @@ def _default_plot(observe):
     if observe.spatial:
         return "packing", "cos2"
     if observe.steady or observe.relaxation:
-        return "lines", ("cos2" if "cos2" in observe.steady else (observe.steady or ("tau_rel",))[0])
+        shown = [k for k in observe.steady if k in THEORY_STEADY]
+        return "lines", ("cos2" if "cos2" in shown else (shown or ["tau_rel"])[0])
     if observe.series is not None:
         return "series", "cos2"
     return ("coefficients" if observe.coefficients else "histogram"), "cos2"
@@ -603,9 +631,10 @@ def _plot(pl, observe):
     default_kind, default_y = _default_plot(observe)
     kind = _choices("plot.kind", pl.get("kind", default_kind), PLOTS)[0]
     y = pl.get("y", default_y)
-    if kind == "lines" and y not in (*STEADY, "tau_rel"):
-        _err("plot.y", f"{y!r} is not allowed; choose from {', '.join(map(repr, (*STEADY, 'tau_rel')))}")
-    if kind == "lines" and y in STEADY and y not in observe.steady:
+    if kind == "lines" and y not in (*THEORY_STEADY, "tau_rel"):
+        allowed = ", ".join(map(repr, (*THEORY_STEADY, "tau_rel")))
+        _err("plot.y", f"{y!r} is not allowed; choose from {allowed}")
+    if kind == "lines" and y in THEORY_STEADY and y not in observe.steady:
         _err("plot.y", f"{y!r} is not observed; add it to observe.steady")
     if kind == "lines" and y == "tau_rel" and not observe.relaxation:
         _err("plot.y", "'tau_rel' needs observe.relaxation = true")
@@ -663,6 +692,13 @@ def parse(data, path="<scene>"):
     if observe.histograms and not any("histograms" in registry.get(s.engine).tables for s in sims):
         able = [e.name for e in registry.engines() if "histograms" in e.tables]
         _err("observe.histograms", f"f(|cos theta|) needs a [{'] or ['.join(able)}] source")
+    measured = [k for k in observe.steady if k in CUMULANTS]
+    if measured and not any(f"{s.engine}_cumulants" in registry.get(s.engine).tables for s in sims):
+        able = [e.name for e in registry.engines() if f"{e.name}_cumulants" in e.tables]
+        _err(
+            "observe.steady",
+            f"{measured[0]!r} is measured by a simulation: add a [{'] or ['.join(able)}] source",
+        )
     sc = Scene(
         title=str(data.get("title", Path(path).stem)),
         path=str(path),

@@ -225,10 +225,11 @@ class SimStep:
         Returns
         -------
         dict
-            ``particles``, ``tau``, ``discard``, ``window``, ``seed``, ``key``, the VARIANT
-            fields, ``target`` (if any) and ``budget`` ({quantity: budget as a dict}).
+            ``point``, ``particles``, ``tau``, ``discard``, ``window``, ``seed``, ``key``, the
+            VARIANT fields, ``target`` (if any) and ``budget`` ({quantity: budget as a dict}).
         """
         row = {
+            "point": list(self.point),
             "particles": self.particles,
             "tau": self.tau,
             "discard": self.discard,

@@ -10,6 +10,9 @@ them by the engine's declared schemas (Engine.tables).
     collisions.
 ``SERIES``
     The columns of a series row: ``tau``, ``T``, ``R_over_T0``, ``r``, ``cos2``.
+``CUMULANT_COLUMNS``
+    The columns of a cumulant row after the point, its variant and the seed: each of
+    roughgas.sim.CUMULANTS and its standard error (``a20``, ``a20_err``, ...).
 ``HISTOGRAM``
     The columns of a histogram row: ``class`` (all, fast, slow), ``bin_lo``, ``bin_hi``,
     ``density``.
@@ -17,7 +20,19 @@ them by the engine's declared schemas (Engine.tables).
 
 import numpy as np
 
-__all__ = ["HISTOGRAM", "POINT", "SERIES", "STEADY_MEANS", "histogram_rows", "series_rows", "steady_row"]
+from .result import CUMULANTS
+
+__all__ = [
+    "CUMULANT_COLUMNS",
+    "HISTOGRAM",
+    "cumulant_rows",
+    "POINT",
+    "SERIES",
+    "STEADY_MEANS",
+    "histogram_rows",
+    "series_rows",
+    "steady_row",
+]
 
 POINT = ("eps_n", "eps_t", "q")
 # the columns every simulator's steady row has (one row per step and seed)
@@ -35,6 +50,7 @@ STEADY_MEANS = (
 )
 SERIES = ("tau", "T", "R_over_T0", "r", "cos2")
 HISTOGRAM = ("class", "bin_lo", "bin_hi", "density")
+CUMULANT_COLUMNS = tuple(c for k in CUMULANTS for c in (k, f"{k}_err"))
 
 
 def _where(step):
@@ -144,3 +160,25 @@ def histogram_rows(step, res):
                 }
             )
     return rows
+
+
+def cumulant_rows(step, res):
+    """Return the cumulant row of one step, if it observed any of the fourth cumulants.
+
+    Parameters
+    ----------
+    step : roughgas.sim.SimStep
+        The step that ran.
+    res : roughgas.sim.SimResult
+        Its result.
+
+    Returns
+    -------
+    list of dict
+        [] without cumulants; else one row: the POINT columns, the step's VARIANT fields,
+        ``seed`` and CUMULANT_COLUMNS (None where a cumulant was not observed).
+    """
+    cum = res.cumulants or {}
+    if not any(k in step.observe for k in CUMULANTS):
+        return []
+    return [{**_where(step), **{c: cum.get(c) for c in CUMULANT_COLUMNS}}]
