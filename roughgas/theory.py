@@ -16,8 +16,8 @@ from scipy.integrate import solve_ivp
 
 import generated
 
+from . import atlas, parameters, sonine
 from . import coefficients as coeffs
-from . import parameters, sonine
 from .fixed_point import exact, log_r_inf, pq
 
 __all__ = [
@@ -34,6 +34,7 @@ __all__ = [
 ]
 
 _METHODS = ("linear", "exact", "sonine")
+_STEADY_METHODS = (*_METHODS, "atlas")  # steady_state has the interpolated route too
 _SOURCES = coeffs.SOURCES
 
 
@@ -226,6 +227,10 @@ def steady_state(
     (`roughgas.sonine.steady_state`), which adds the fourth cumulants a20, a02, a11, the
     correlation coefficients a00 (and b10, b01 at level 3) and <(c.w)^2>.
 
+    method="atlas" (beyond the paper) is the interpolated route: the DSMC atlas of steady states
+    interpolated over the box eps_n in [0.5, 0.99], eps_t in [-0.95, 0.95], q in [0.1, 1], with
+    errors (`roughgas.atlas.steady_state`).
+
     Parameters
     ----------
     eps_n : float or array_like
@@ -237,16 +242,17 @@ def steady_state(
         Reduced moment of inertia, q > 0 with I = q m a^2 (2/5 for homogeneous spheres).
         eps_n, eps_t and q broadcast against each other (numpy rules); the results have the
         broadcast shape (numpy scalars for a single point).
-    method : {"linear", "exact", "sonine"}, default "linear"
-        The paper's linear route, the exact fixed point, or a Sonine closure.
+    method : {"linear", "exact", "sonine", "atlas"}, default "linear"
+        The paper's linear route, the exact fixed point, a Sonine closure, or the interpolated
+        DSMC atlas.
     coefficients : {"derived", "paper"}, default "derived"
         The coefficients A..B1 as derived (time tau = omega_E t) or as printed in the paper
         (time tau' = (4/3) omega_E t); rates and times are per unit of that time.
-        method="sonine" takes only "derived".
+        method="sonine" takes only "derived"; method="atlas" ignores it.
     one_minus_eps_t : float or array_like, optional
         1 - eps_t, in [0, 2], given with eps_t=None: exact below 1 - eps_t = 1e-16, where eps_t
         itself rounds to 1.
-        Not with method="sonine".
+        Not with method="sonine" or "atlas".
     level : {1, 2, 3}, optional
         The Sonine closure; required with method="sonine", ignored otherwise.
     missing : {"raise", "nan"}, default "raise"
@@ -255,20 +261,24 @@ def steady_state(
 
     Returns
     -------
-    SteadyState or roughgas.sonine.SonineSteady
+    SteadyState or roughgas.sonine.SonineSteady or roughgas.atlas.AtlasSteady
         ``r``, ``log_r``, ``x`` and ``cos2`` as arrays of the broadcast shape (numpy scalars
-        for a single point); a `roughgas.sonine.SonineSteady` for method="sonine".
+        for a single point); a `roughgas.sonine.SonineSteady` for method="sonine", a
+        `roughgas.atlas.AtlasSteady` (values with errors) for method="atlas".
 
     Raises
     ------
     ValueError
         If `method`, `coefficients`, `level` or `missing` is not one of its choices; if
         method="sonine" is given coefficients="paper", one_minus_eps_t, no level, or a point
-        with eps_t = 1, or (with missing="raise") a point without a physical root;
+        with eps_t = 1, or (with missing="raise") a point without a physical root; if
+        method="atlas" is given one_minus_eps_t or a point outside the atlas box;
         naming the parameter and its range where eps_n, eps_t, one_minus_eps_t or q is out of
         range, or the shapes where they do not broadcast.
     RuntimeError
         If the Newton iteration of method="exact" does not converge at some point.
+    FileNotFoundError
+        If method="atlas" and the atlas data file roughgas/data/atlas.json is missing.
 
     See Also
     --------
@@ -292,13 +302,17 @@ def steady_state(
     >>> round(float(near.log_r), 2), round(float(near.cos2), 4)
     (920.96, 0.3272)
     """
-    _choice("method", method, _METHODS)
+    _choice("method", method, _STEADY_METHODS)
     if method == "sonine":
         if coefficients != "derived" or one_minus_eps_t is not None:
             raise ValueError("method='sonine' takes the derived closure and eps_t (not one_minus_eps_t)")
         if level is None:
             raise ValueError("method='sonine' needs level=1, 2 or 3")
         return sonine.steady_state(eps_n, eps_t, q, level=level, missing=missing)
+    if method == "atlas":
+        if one_minus_eps_t is not None:
+            raise ValueError("method='atlas' takes eps_t (not one_minus_eps_t)")
+        return atlas.steady_state(eps_n, eps_t, q)
     c, le, smooth = _scaled(eps_n, eps_t, q, coefficients, one_minus_eps_t)
     shape = smooth.shape
 
