@@ -260,7 +260,9 @@ def test_series_histograms_and_spatial_observables():
     assert np.all(np.diff(s["t"]) > 0) and s["T"][-1] < 1.0 and s["T"][0] == pytest.approx(1.0)
     assert np.mean(s["cos2"][1:5]) < 1 / 3  # tennis-ball start (Fig. 7)
     h = res.histograms
-    assert h["all"].sum() == h["all_count"] > 0.99 * 3000
+    assert float(h["all"] @ np.diff(h["edges"])) == pytest.approx(1.0, rel=1e-12)
+    # from omega = 0, particles not yet hit have no angle and are left out of the early snapshots
+    assert 0.5 * 3000 * h["snapshots"] < h["all_count"] <= 3000 * h["snapshots"] and h["snapshots"] >= 1
     for k in ("density_ratio", "vortex_ratio", "longitudinal_ratio", "bulk"):
         assert res.spatial[k] > 0
     assert res.g_contact > 0 and res.chaos["chaos_gn"] > 0

@@ -344,7 +344,10 @@ def report(records, wall, sources, figure_stem):
     st = rep.table("routes", "Every route's model error (q = all, then per q)", SUMMARY_COLUMNS)
     for line in summary(records, routes):
         st.add(**line)
-    rep.text(f"![route errors](../figures/{figure_stem.parent.name}/{figure_stem.name}.png)")
+    rep.text(
+        f"The maps at q = {MAP_Q:g}: figures/{figure_stem.parent.name}/{figure_stem.name}.png (and .svg);"
+        " the other q values are in the table above."
+    )
     pt = rep.table("points", "Points (a02 in parentheses: its error is not reliable)", POINT_COLUMNS)
     for r in records:
         pt.add(**{c[0]: r[c[0]] for c in POINT_COLUMNS})

@@ -17,7 +17,8 @@ import numpy as np
 
 from .. import parameters, statistics
 from ..progress import bar as progress_bar
-from ..sim import CUMULANTS, OBSERVABLES, Gas, SimResult, histograms, initial_state
+from ..sim import CUMULANTS, OBSERVABLES, Gas, SimResult, initial_state
+from ..sim.histograms import Snapshots, snapshot_every
 from . import checks
 from .backends import candidate_rate, make_engine
 from .memory import check_memory
@@ -81,7 +82,8 @@ class DSMCResult(SimResult):
         Arrays ``tau``, ``T``, ``R`` (relative to T(0)), ``r``, ``cos2``, ``bulk`` and the
         observed cumulants, one value per sweep from tau = 0.
     histograms : dict or None, default None
-        The f(``|cos theta|``) of the speed classes at the end (roughgas.sim.histograms).
+        The f(``|cos theta|``) of the speed classes averaged over the window's snapshots, about
+        one per collision per particle, with per-bin errors (roughgas.sim.histograms.Snapshots).
     sweeps : int
         Sweeps (mixing plus collisions in every cell) of the run.
     truncated_pairs : int
@@ -131,6 +133,15 @@ class _Moments:
 
     def value(self, name):
         return self.R / self.T if name == "r" else self.cos2 if name == "cos2" else self.cumulants[name]
+
+
+def _histograms(snaps, eng):
+    """The window's averaged f(|cos theta|); the final state alone if no snapshot fell in it."""
+    if snaps is None:
+        return None
+    if not snaps.densities["all"]:
+        snaps.add(eng.v, eng.w)
+    return snaps.result()
 
 
 def simulate(
@@ -245,6 +256,8 @@ def simulate(
     m = _Moments(eng.measure(level), eng.bounds, n, q)
     log_T, t, sweeps, collisions, truncated, bulk_max = 0.0, 0.0, 0, 0, 0, 0.0
     samples = {k: [] for k in steady}
+    snaps = Snapshots() if histogram else None
+    every, next_snap = snapshot_every(tau - discard), discard
     rec = {k: [] for k in ("tau", "T", "R", "r", "cos2", "bulk", *cumulants)} if series else None
 
     def record(t, log_T, bulk):
@@ -280,6 +293,9 @@ def simulate(
         if t >= discard:
             for k in steady:
                 samples[k].append(m.value(k))
+            if snaps is not None and t >= next_snap:
+                snaps.add(eng.v, eng.w)
+                next_snap += every
         bar.update(dt)
     bar.close()
     wall = time.perf_counter() - t0
@@ -316,5 +332,5 @@ def simulate(
         if cumulants
         else None,
         series={k: np.asarray(val) for k, val in rec.items()} if series else None,
-        histograms=histograms(eng.v, eng.w) if histogram else None,
+        histograms=_histograms(snaps, eng),
     )

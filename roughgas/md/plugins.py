@@ -9,7 +9,8 @@ import math
 
 import numpy as np
 
-from ..sim import CUMULANTS, histograms
+from ..sim import CUMULANTS
+from ..sim.histograms import Snapshots
 from . import checks, observables
 from .sampling import Plugin, nan_if_missing
 from .state import I_NC, KEEP_CHAOS, KEEP_VIRIAL, P_BOX, SIGMA, positions, velocities
@@ -221,10 +222,21 @@ class Series(Plugin):
 
 
 class Histograms(Plugin):
-    """f(|cos theta|) of the final state by speed class (Sec. V.C of the paper; sim.histograms)."""
+    """f(|cos theta|) by speed class (Sec. V.C of the paper), averaged over the window's samples
+    with per-bin errors (sim.histograms.Snapshots); the final state if none fell in it."""
+
+    def __init__(self, observe):
+        super().__init__(observe)
+        self.snaps = Snapshots()
+
+    def sample(self, snap):
+        if snap.steady:
+            self.snaps.add(snap.velocities(), snap.run.s.w)
 
     def close(self, run, stats):
-        return {"histograms": histograms(velocities(run.s), run.s.w)}
+        if not self.snaps.densities["all"]:
+            self.snaps.add(velocities(run.s), run.s.w)
+        return {"histograms": self.snaps.result()}
 
 
 REGISTRY = {

@@ -1,8 +1,20 @@
-"""f(``|cos theta|``) of the angle between v and omega, by speed class (Sec. V.C of the paper)."""
+"""f(``|cos theta|``) of the angle between v and omega, by speed class (Sec. V.C of the paper):
+of one state (`histograms`) and averaged over a run's snapshots with per-bin errors
+(`Snapshots`).
+
+``CLASSES``
+    The speed classes: ``"all"``, ``"fast"``, ``"slow"``.
+"""
+
+import math
 
 import numpy as np
 
-__all__ = ["histograms"]
+from .. import statistics
+
+__all__ = ["CLASSES", "Snapshots", "histograms"]
+
+CLASSES = ("all", "fast", "slow")
 
 
 def histograms(v, w, bins=20):
@@ -63,3 +75,72 @@ def histograms(v, w, bins=20):
         out[k] = counts.astype(float)
         out[k + "_count"] = int(m.sum())
     return out
+
+
+class Snapshots:
+    """f(``|cos theta|``) per speed class averaged over snapshots, with per-bin standard errors.
+
+    Each snapshot's density (counts over class size and bin width, eq. (angular_dist) folded
+    onto ``|cos theta|``) is one sample of a correlated series; the mean over the snapshots
+    and its standard error come from roughgas.statistics.mean_error, bin by bin.  With fewer
+    than 4 snapshots the error is the multinomial one of independent particles (a lower bound).
+
+    Parameters
+    ----------
+    bins : int, default 20
+        Number of equal bins on [0, 1].
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from roughgas.sim.histograms import Snapshots
+    >>> rng = np.random.default_rng(1)
+    >>> acc = Snapshots(bins=4)
+    >>> for _ in range(8):
+    ...     acc.add(rng.normal(size=(4000, 3)), rng.normal(size=(4000, 3)))
+    >>> h = acc.result()
+    >>> h["snapshots"], h["all"].round(1).tolist(), bool(np.all(h["all_err"] < 0.05))
+    (8, [1.0, 1.0, 1.0, 1.0], True)
+    """
+
+    def __init__(self, bins=20):
+        self.bins = bins
+        self.densities = {k: [] for k in CLASSES}
+        self.counts = {k: 0 for k in CLASSES}
+
+    def add(self, v, w):
+        """Add the snapshot of velocities v and spins w, each of shape (N, 3)."""
+        h = histograms(v, w, self.bins)
+        width = np.diff(h["edges"])
+        for k in CLASSES:
+            self.densities[k].append(h[k] / max(h[k].sum(), 1.0) / width)
+            self.counts[k] += h[f"{k}_count"]
+
+    def result(self):
+        """Return the averages: the dict of `histograms` with densities, plus errors.
+
+        Returns
+        -------
+        dict
+            ``"edges"``, ``"snapshots"``; per class the mean density (``"all"``, ...), its
+            per-bin standard error (``"all_err"``, ...) and the particles summed over the
+            snapshots (``"all_count"``, ...).
+        """
+        edges = np.linspace(0.0, 1.0, self.bins + 1)
+        n = len(self.densities["all"])
+        out = {"edges": edges, "snapshots": n}
+        for k in CLASSES:
+            d = np.array(self.densities[k]).reshape(n, self.bins)
+            mean = d.mean(axis=0) if n else np.zeros(self.bins)
+            if n >= 4:
+                err = np.array([statistics.mean_error(d[:, b]).stderr for b in range(self.bins)])
+            else:  # independent particles: multinomial
+                p = mean * np.diff(edges)
+                err = np.sqrt(p * (1.0 - p) / max(self.counts[k], 1)) / np.diff(edges)
+            out[k], out[f"{k}_err"], out[f"{k}_count"] = mean, err, self.counts[k]
+        return out
+
+
+def snapshot_every(window, most=200):
+    """The tau between histogram snapshots: about one collision per particle, at most `most` of them."""
+    return max(1.0, window / most) if window > 0 else math.inf

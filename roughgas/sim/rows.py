@@ -15,7 +15,7 @@ them by the engine's declared schemas (Engine.tables).
     roughgas.sim.CUMULANTS and its standard error (``a20``, ``a20_err``, ...).
 ``HISTOGRAM``
     The columns of a histogram row: ``class`` (all, fast, slow), ``bin_lo``, ``bin_hi``,
-    ``density``.
+    ``density``, ``density_err`` (its standard error) and ``snapshots``.
 """
 
 import numpy as np
@@ -49,7 +49,7 @@ STEADY_MEANS = (
     "collisions",
 )
 SERIES = ("tau", "T", "R_over_T0", "r", "cos2")
-HISTOGRAM = ("class", "bin_lo", "bin_hi", "density")
+HISTOGRAM = ("class", "bin_lo", "bin_hi", "density", "density_err", "snapshots")
 CUMULANT_COLUMNS = tuple(c for k in CUMULANTS for c in (k, f"{k}_err"))
 
 
@@ -130,7 +130,8 @@ def histogram_rows(step, res):
     """Return the histogram rows of one step: f(``|cos theta|``) per class and bin.
 
     The densities of eq. (angular_dist) folded onto ``|cos theta|``, each class normalised to
-    integrate to 1 over [0, 1] (roughgas.sim.histograms at the end of the run).
+    integrate to 1 over [0, 1], averaged over the window's snapshots with a per-bin standard
+    error (roughgas.sim.histograms.Snapshots).
 
     Parameters
     ----------
@@ -148,7 +149,7 @@ def histogram_rows(step, res):
     h, rows = res.histograms, []
     width = np.diff(h["edges"])
     for cls in ("all", "fast", "slow"):
-        dens = h[cls] / max(h[cls].sum(), 1.0) / width
+        dens, err = h[cls], h[f"{cls}_err"]
         for b in range(len(width)):
             rows.append(
                 {
@@ -157,6 +158,8 @@ def histogram_rows(step, res):
                     "bin_lo": float(h["edges"][b]),
                     "bin_hi": float(h["edges"][b + 1]),
                     "density": float(dens[b]),
+                    "density_err": float(err[b]),
+                    "snapshots": h["snapshots"],
                 }
             )
     return rows
