@@ -47,6 +47,7 @@ HYPER = {
     "cw2": (2e-2, 0.3, 0.5, 0.3),
 }
 A02_UNRELIABLE_NOISE = 3.0  # the noise of an unreliable node's a02 in the fit, in its stated errors
+CHUNK = 2000  # query points per block (the kernel matrix is CHUNK x nodes)
 RELIABLE_WEIGHT = 0.05  # a02 is reliable where every node weighing this share of the largest is
 _TOL = 1e-12
 _BOX_WORDS = "the atlas box: eps_n in [0.5, 0.99], eps_t in [-0.95, 0.95], q in [0.1, 1]"
@@ -122,6 +123,35 @@ def _linear_route(en, et, q):
     return lr, generated.cos2_of_x(generated.x_inf_scaled(P, Q, **c)["x"])["cos2"]
 
 
+def targets(nodes):
+    """The interpolated quantities at the nodes and their noise: {name: (values, errors)}.
+
+    cos2 as the DSMC's correction to the exact route, log_r as ln(r_DSMC / r_exact), the
+    cumulants as they are (a02's noise inflated by A02_UNRELIABLE_NOISE where not reliable).
+
+    Parameters
+    ----------
+    nodes : dict
+        Arrays of the atlas's columns at the nodes (``a02_reliable`` boolean).
+
+    Returns
+    -------
+    dict
+        {quantity: (values, one-sigma errors)} for the `QUANTITIES`.
+    """
+    n = nodes
+    lr_ex, c_ex = exact_route(n["eps_n"], n["eps_t"], n["q"])
+    a02_noise = n["a02_total"] * np.where(n["a02_reliable"], 1.0, A02_UNRELIABLE_NOISE)
+    return {
+        "cos2": (n["cos2"] - c_ex, n["cos2_total"]),
+        "log_r": (np.log(n["r"]) - lr_ex, n["r_total"] / n["r"]),
+        "a20": (n["a20"], n["a20_total"]),
+        "a02": (n["a02"], a02_noise),
+        "a11": (n["a11"], n["a11_total"]),
+        "cw2": (n["cw2"], n["cw2_total"]),
+    }
+
+
 def _coords(en, et, q, scale):
     return np.column_stack([en, et, q / (1.0 + q)]) / np.asarray(scale)
 
@@ -135,8 +165,12 @@ def _design(x):
     return np.column_stack([np.ones(len(x)), x])
 
 
-class _Process:
-    """Gaussian-process regression of one quantity: linear mean, Matern-5/2 kernel, known noise."""
+class Regression:
+    """Gaussian-process regression of one quantity: linear mean, Matern-5/2 kernel, known noise.
+
+    Not public API: `Atlas` builds one per quantity, verification/atlas_loo.py fits their
+    hyperparameters.
+    """
 
     def __init__(self, x, y, noise, hyper):
         amp, *scale = hyper
@@ -159,6 +193,11 @@ class _Process:
         if weights:
             return mean, sd, cho_solve(self.chol, ks.T).T
         return mean, sd
+
+    def log_likelihood(self):
+        """The log marginal likelihood of the nodes (the mean held at its fit)."""
+        r = self.y - _design(self.x) @ self.beta
+        return -0.5 * r @ self.alpha - np.log(np.diag(self.chol[0])).sum() - 0.5 * len(r) * np.log(2 * np.pi)
 
     def leave_one_out(self):
         """Held-out mean and predictive sd (including the node's own noise) at every node."""
@@ -258,22 +297,20 @@ class Atlas:
         self.nodes = {c: pts[keep, i] for i, c in enumerate(cols)}
         self.nodes["a02_reliable"] = self.nodes["a02_reliable"] > 0.5
         self.hyper = dict(HYPER if hyper is None else hyper)
-        n = self.nodes
-        lr_ex, c_ex = exact_route(n["eps_n"], n["eps_t"], n["q"])
-        a02_noise = n["a02_total"] * np.where(n["a02_reliable"], 1.0, A02_UNRELIABLE_NOISE)
-        targets = {
-            "cos2": (n["cos2"] - c_ex, n["cos2_total"]),
-            "log_r": (np.log(n["r"]) - lr_ex, n["r_total"] / n["r"]),
-            "a02": (n["a02"], a02_noise),
-            **{k: (n[k], n[f"{k}_total"]) for k in ("a20", "a11", "cw2")},
-        }
-        x = _coords(n["eps_n"], n["eps_t"], n["q"], 1.0)
-        self.x = x
-        self.processes = {k: _Process(x, y, e, self.hyper[k]) for k, (y, e) in targets.items()}
+        x = _coords(self.nodes["eps_n"], self.nodes["eps_t"], self.nodes["q"], 1.0)
+        self.processes = {k: Regression(x, y, e, self.hyper[k]) for k, (y, e) in targets(self.nodes).items()}
 
     def steady_state(self, eps_n, eps_t, q):
         """The interpolated steady state at points of the box; see `roughgas.atlas.steady_state`."""
         (en, et, qq), shape = _check(eps_n, eps_t, q)
+        parts = [
+            self._predict(*(v[i : i + CHUNK] for v in (en, et, qq))) for i in range(0, max(en.size, 1), CHUNK)
+        ]
+        out = {k: np.concatenate([p[k] for p in parts]) for k in parts[0]}
+        return AtlasSteady(**{k: np.reshape(v, shape)[()] for k, v in out.items()})
+
+    def _predict(self, en, et, qq):
+        """{field of AtlasSteady: flat array} at flat points inside the box."""
         lr_ex, c_ex = exact_route(en, et, qq)
         x = _coords(en, et, qq, 1.0)
         out = {}
@@ -288,7 +325,7 @@ class Atlas:
         out["cos2"] = out["cos2"] + c_ex
         out["r"] = np.exp(lr_ex + out.pop("log_r"))
         out["r_err"] = out["r"] * out.pop("log_r_err")
-        return AtlasSteady(**{k: np.reshape(v, shape)[()] for k, v in out.items()})
+        return out
 
     def model_error(self, route, eps_n, eps_t, q):
         """The model error of a route at points of the box; see `roughgas.atlas.model_error`."""
