@@ -158,6 +158,7 @@ def simulate(
     observe=("r", "cos2"),
     series=False,
     histogram=False,
+    samplers=(),
     step=0.5,
     backend="auto",
     progress=None,
@@ -200,7 +201,12 @@ def simulate(
     series : bool, default False
         Record tau, T, R, r, cos2, the bulk ratio (and the observed cumulants) every sweep.
     histogram : bool, default False
-        Measure f(``|cos theta|``) of the speed classes at the end (eq. (angular_dist)).
+        Measure f(``|cos theta|``) of the speed classes (eq. (angular_dist)), averaged over
+        the window's snapshots (about one per collision per particle, at most 200).
+    samplers : tuple, default ()
+        Objects with a method ``add(v, w)``, called with the velocities and spins (arrays of
+        shape (N, 3), in units where T = 1 at that instant; read, do not keep or modify) at
+        the same snapshots: a measurement of the state beyond the built-in observables.
     step : float, default 0.5
         The tau per sweep (collisions per particle between two mixings of the cells), in
         (0, 2]; halve it to measure the step bias.
@@ -244,7 +250,9 @@ def simulate(
     q = gas.q
     parameters.check_run(particles, tau, discard, step, r0, observe, OBSERVABLES, step_max=2.0)
     check_memory(particles, histogram=histogram)
-    spin_needed = not gas.smooth or bool({"R", "r", "cos2"} & set(observe)) or series or histogram
+    spin_needed = (
+        not gas.smooth or bool({"R", "r", "cos2"} & set(observe)) or series or histogram or bool(samplers)
+    )
     rng = np.random.default_rng(seed)
     v, w = initial_state(rng, particles, q, r0, omega_zero or r0 == 0.0)
     eng = make_engine(backend, v, w, int(rng.integers(2**62)), gas, spin_needed)
@@ -257,6 +265,7 @@ def simulate(
     log_T, t, sweeps, collisions, truncated, bulk_max = 0.0, 0.0, 0, 0, 0, 0.0
     samples = {k: [] for k in steady}
     snaps = Snapshots() if histogram else None
+    watchers = [*samplers, *([snaps] if snaps is not None else [])]
     every, next_snap = snapshot_every(tau - discard), discard
     rec = {k: [] for k in ("tau", "T", "R", "r", "cos2", "bulk", *cumulants)} if series else None
 
@@ -293,8 +302,9 @@ def simulate(
         if t >= discard:
             for k in steady:
                 samples[k].append(m.value(k))
-            if snaps is not None and t >= next_snap:
-                snaps.add(eng.v, eng.w)
+            if watchers and t >= next_snap:
+                for x in watchers:
+                    x.add(eng.v, eng.w)
                 next_snap += every
         bar.update(dt)
     bar.close()
