@@ -6,7 +6,7 @@ STAMP := $(VENV)/.installed
 export PYTHONHASHSEED := 0
 export PIP_DISABLE_PIP_VERSION_CHECK := 1
 
-.PHONY: regenerate emit compare check test quick lint format validate bench stability figures docs clean-venv
+.PHONY: regenerate emit compare check test quick lint format validate atlas bench stability figures docs clean-venv
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -52,6 +52,12 @@ format: $(STAMP)
 validate: $(STAMP)
 	$(BIN)/python -m verification dsmc-validation verification sonine
 	$(BIN)/python -m pytest -m validate -q; rc=$$?; [ $$rc -eq 0 ] || [ $$rc -eq 5 ]
+
+## atlas: the HCS atlas, DSMC steady states over the parameter box (reports/atlas.*, the maps and
+## roughgas/data/atlas.json); resumable from .cache/atlas; ATLAS_ARGS="--workers 2" or "--dask ADDRESS"
+ATLAS_ARGS ?= --workers 2
+atlas: $(STAMP)
+	$(BIN)/python -m verification atlas $(ATLAS_ARGS)
 
 ## stability: every public numeric function against mpmath, reports/stability.md
 stability: $(STAMP)

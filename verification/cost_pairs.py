@@ -14,9 +14,11 @@ import subprocess
 import sys
 import tempfile
 import time
+from datetime import datetime, timezone
 from pathlib import Path
 
 from roughgas.scenes import cost, plan, scene
+from roughgas.sim import registry
 
 from .tables import Report
 
@@ -136,6 +138,17 @@ def pairs(progress, model):
     return rows
 
 
+def calibrated():
+    """{part: UTC time} of the cached calibrations the pairs use (their cache files' mtimes)."""
+    out = {}
+    for name in ("process", *(e.name for e in registry.engines())):
+        path = cost.cache_dir() / f"cost-{name}-{cost.machine_key(name)}.json"
+        if path.is_file():
+            stamp = datetime.fromtimestamp(path.stat().st_mtime, timezone.utc)
+            out[name] = stamp.strftime("%Y-%m-%d %H:%M UTC")
+    return out
+
+
 def report(progress=print):
     model = cost.load()
     rows = pairs(progress, model)
@@ -147,6 +160,10 @@ def report(progress=print):
         intro=__doc__.split("\n\n", 1)[1].strip() + "\n\nMeasured on this machine; the cost model"
         f" notes: {'; '.join(model.notes) or 'none (the baseline is within 20 % of its calibration)'}.",
     )
+    rep.data["cost_model_notes"] = list(model.notes)
+    rep.data["calibrated"] = when = calibrated()
+    now = datetime.now(timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
+    rep.text(f"Calibrations used: {', '.join(f'{k} {v}' for k, v in when.items())}; pairs measured {now}.")
     t = rep.table("pairs", "Scene runs (each its own process)", COLUMNS)
     for r in rows:
         t.add(**r)
