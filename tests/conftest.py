@@ -57,3 +57,20 @@ def fixed_cost():
             "md": cost.EngineCost("md", {"scale": 1.0}, kernel=0.5, baseline=0.0),
         },
     )
+
+
+@pytest.fixture
+def cli_exit(capsys):
+    """`python -m roughgas ARGV` in this process (a subprocess costs ~2 s of start-up): calls
+    roughgas.__main__.main(argv), which must exit (not return or raise anything but SystemExit),
+    and returns (exit code, stdout, stderr)."""
+    from roughgas.__main__ import main
+
+    def run(*argv):
+        capsys.readouterr()
+        with pytest.raises(SystemExit) as exc:
+            main(list(argv))
+        out = capsys.readouterr()
+        return exc.value.code, out.out, out.err
+
+    return run

@@ -1,4 +1,8 @@
-"""`python -m roughgas dsmc`: one JSON object with --json; bad arguments exit with code 2."""
+"""`python -m roughgas dsmc`: one JSON object with --json; bad arguments exit with code 2.
+
+The argument errors run `roughgas.__main__.main` in this process (fixture cli_exit: a subprocess
+costs ~2 s of start-up each); one of them and the JSON output also run as `python -m roughgas`
+end to end."""
 
 import json
 import subprocess
@@ -52,6 +56,13 @@ def test_json_output():
     assert res["r_err"] > 0 and res["cos2_err"] > 0
 
 
+def test_bad_argument_exits_2_without_a_traceback():
+    """End to end: the process's exit code and a one-line message, no traceback."""
+    out = _run("--eps-n", "1.5", "--eps-t", "0.5", "--tau", "1")
+    assert out.returncode == 2 and "eps_n" in out.stderr and "Traceback" not in out.stderr, out.stderr
+    assert out.stdout == ""
+
+
 @pytest.mark.parametrize(
     "args,word",
     [
@@ -62,6 +73,6 @@ def test_json_output():
         (["--eps-n", "0.9", "--eps-t", "0.5", "--tau", "1", "--particles", "1000000000"], "GiB"),
     ],
 )
-def test_bad_arguments_exit_2(args, word):
-    out = _run(*args)
-    assert out.returncode == 2 and word in out.stderr, out.stderr
+def test_bad_arguments_exit_2(args, word, cli_exit):
+    code, out, err = cli_exit("dsmc", *args)
+    assert code == 2 and word in err and out == "", err

@@ -94,10 +94,12 @@ def test_dsmc_same_seed_same_run():
 @pytest.mark.slow
 @pytest.mark.skipif(not engines.HAVE_NUMBA, reason="numba not installed")
 def test_numba_and_numpy_agree_statistically():
+    """Both engines run the same protocol, the transient included (the same in expectation for
+    both: only the window [2, 8] of 6 tau per seed sets the error, the scatter of four seeds)."""
     out = {}
     for backend in ("numba", "numpy"):
         vals = [
-            dsmc.simulate(0.8, 0.0, 0.4, particles=40_000, tau=12, discard=6, seed=s, backend=backend)
+            dsmc.simulate(0.8, 0.0, 0.4, particles=40_000, tau=8, discard=2, seed=s, backend=backend)
             for s in range(4)
         ]
         out[backend] = [

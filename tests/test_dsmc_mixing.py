@@ -53,8 +53,8 @@ def test_tagged_particles_reach_every_cell(backend, n):
 def test_cell_flow_stays_statistical_and_clock_counts_collisions(backend, n):
     """Cool far below T0/N: the cells' centre-of-mass energy stays at its statistical size (chi2/dof
     near x*, never growing relative to T) and collisions per particle equal tau within 1 %."""
-    if backend == "numpy" and n > 20_000:
-        pytest.skip("the numpy engine is checked at the smaller sizes (49x slower)")
+    if backend == "numpy" and n > 2049:
+        pytest.skip("the numpy engine (49x slower) is checked at N = 2049, the numba one at every N")
     point = (0.7, 0.5, 0.4)
     tau = math.log(1e3 * n) / 0.2 + 5  # d ln T / d tau ~ -0.2 here
     res = dsmc.simulate(*point, particles=n, tau=tau, seed=n % 97, series=True, backend=backend, r0=3.5)

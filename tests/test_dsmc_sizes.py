@@ -23,7 +23,9 @@ NUMPY = 100_003 if engines.HAVE_NUMBA else None
 def test_same_steady_state_at_every_size(point):
     rows = [dv.steady_run(point, n, seed=20 + i) for i, n in enumerate((2_000, 20_011, 100_003))]
     if NUMPY and point[1] == -0.5:
-        rows.append(dv.steady_run(point, NUMPY, seed=9, backend="numpy", window=50.0))
+        # window 100: at 50 the r of this run held fewer than 10 independent samples, so steady_run
+        # ran it again with 100 (50 tau of the 49x slower engine spent for nothing)
+        rows.append(dv.steady_run(point, NUMPY, seed=9, backend="numpy", window=100.0))
     for k in dv.QUANTITIES:
         z = dv.consistency(rows, k)
         assert max(map(abs, z)) < Z, (k, [(r["N"], r["backend"], r[k], r[f"{k}_total"]) for r in rows], z)

@@ -147,14 +147,13 @@ def test_an_interrupted_run_keeps_its_finished_steps(kill_serial, tmp_path, mode
 
 
 @pytest.mark.slow
-def test_dask_retries_the_step_of_a_killed_worker(tmp_path, plan_of):
+def test_dask_retries_the_step_of_a_killed_worker(kill_serial, tmp_path, plan_of):
     """A worker killed while it runs a step: Dask reruns the step elsewhere, nothing is dropped, and
-    the tables are those of a serial run."""
+    the tables are those of a serial run (kill_serial's)."""
     pytest.importorskip("dask.distributed")
     import threading
 
-    long = scene.parse({**SCENE, "dsmc": {**SCENE["dsmc"], "tau": 1500}})  # steps of about 0.5 s
-    runner.run(long, tmp_path / "serial", progress=False, plan=plan_of(long))
+    long = scene.parse(KILL_SCENE)  # steps of about 0.5 s
     client = executors.dask_client("local", 2)
     killed, done = [], []
     try:
@@ -181,7 +180,7 @@ def test_dask_retries_the_step_of_a_killed_worker(tmp_path, plan_of):
         client.close()
         cluster.close()
     assert killed and done, "no worker was killed mid-step, or the run did not finish"
-    assert _tables(tmp_path / "dask") == _tables(tmp_path / "serial")
+    assert _tables(tmp_path / "dask") == _tables(kill_serial)
 
 
 def test_a_failed_step_is_reported_and_the_others_kept(tmp_path, monkeypatch, plan_of):

@@ -177,8 +177,12 @@ def test_every_generated_file_is_emitted():
 
 
 def test_failed_regeneration_keeps_old_files(tmp_path, monkeypatch):
-    emit.write(tmp_path)
+    """The old files are the committed generated/, written by emit.write (rendering them again
+    costs ~10 s; that render() gives these bytes is test_generated_is_fresh_and_deterministic)."""
+    committed = {p.name: p.read_text() for p in (ROOT / "generated").glob("*.py")}
+    assert sorted(emit.write(tmp_path, committed)) == sorted(committed) and "__init__.py" in committed
     before = {p.name: p.read_bytes() for p in tmp_path.iterdir()}
+    assert before == {k: v.encode() for k, v in committed.items()}
 
     def broken(*_):
         raise RuntimeError("derivation failed")

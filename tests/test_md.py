@@ -269,29 +269,13 @@ def test_series_histograms_and_spatial_observables():
     assert res.tau_E > 0 and res.omega_E > 0 and res.time > 0
 
 
-def test_cli_md_json():
-    cmd = [
-        sys.executable,
-        "-m",
-        "roughgas",
-        "md",
-        "--eps-n",
-        "0.9",
-        "--eps-t",
-        "0.5",
-        "--particles",
-        "2001",
-        "--packing",
-        "0.02",
-        "--tau",
-        "3",
-        "--seed",
-        "1",
-        "--json",
-    ]
-    out = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True)
-    assert out.returncode == 0, out.stderr
-    (line,) = out.stdout.strip().splitlines()
+def test_cli_md_json(capsys):
+    """In this process (the subprocess path of --json is test_cli.test_json_output's)."""
+    from roughgas.__main__ import main  # here: the CLI's imports fail this test, not the module
+
+    args = ["md", "--eps-n", "0.9", "--eps-t", "0.5", "--particles", "2001", "--packing", "0.02"]
+    assert main([*args, "--tau", "3", "--seed", "1", "--json"]) == 0
+    (line,) = capsys.readouterr().out.strip().splitlines()
     res = json.loads(line)
     shared = set(sim.SimResult.__dataclass_fields__)  # the keys both simulators honour
     assert shared <= set(res), shared - set(res)
@@ -309,12 +293,9 @@ def test_cli_md_json():
         (["--eps-t", "1.5"], "eps_t"),
     ],
 )
-def test_cli_bad_arguments_exit_2(args, word):
-    base = ["--eps-n", "0.9", "--eps-t", "0.5", "--tau", "1"]
-    out = subprocess.run(
-        [sys.executable, "-m", "roughgas", "md", *base, *args], cwd=ROOT, capture_output=True, text=True
-    )
-    assert out.returncode == 2 and word in out.stderr, out.stderr
+def test_cli_bad_arguments_exit_2(args, word, cli_exit):
+    code, out, err = cli_exit("md", "--eps-n", "0.9", "--eps-t", "0.5", "--tau", "1", *args)
+    assert code == 2 and word in err and out == "", err
 
 
 @pytest.mark.parametrize(

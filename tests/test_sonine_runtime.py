@@ -28,7 +28,9 @@ def test_emitted_rates_equal_the_derivation(level):
         for k, e in ev.items():
             if k == "dr":
                 continue
-            want = float(sp.N(e.subs(dict(zip(args, map(sp.Float, vals)))), 30))
+            # evalf with subs evaluates at 30 digits throughout (10x faster than subs, then N,
+            # whose subs already rounds every node to the Floats' 15 digits)
+            want = float(e.evalf(30, subs=dict(zip(args, map(sp.Float, vals)))))
             assert got[k] == pytest.approx(want, rel=1e-12, abs=1e-13), (level, k)
 
 
