@@ -7,8 +7,11 @@ quantity is interpolated by Gaussian-process regression (kriging) in (eps_n, eps
 with a Matern-5/2 kernel, the nodes' DSMC errors as their noise and a linear mean:
 
 - <cos^2 theta> as the DSMC's correction to the exact fixed point of eqs. (88) = (92) = 0,
-  cos2_DSMC - cos2_exact, and r as ln(r_DSMC / r_exact) (r ~ eta_t^-2 near the smooth limit;
-  the ratio stays regular);
+  cos2_DSMC - cos2_exact;
+- r through u = sinh(ln r) = (r - 1/r)/2, the variable of eq. (93), as the shift
+  eta_t^2 (u_DSMC - u_exact) (`r_of_shift`): finite at the smooth limit (r ~ eta_t^-2) and
+  smooth across the narrow band of eps_t where r turns from below 1 to ~eta_t^-2, where
+  ln(r_DSMC / r_exact) has a sharp dip;
 - the cumulants a20, a02, a11 and <(c.w)^2> as the DSMC's values themselves.
 
 The predicted error is the regression's posterior standard deviation: the nodes' DSMC errors
@@ -23,11 +26,11 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-from scipy.linalg import cho_factor, cho_solve, solve_triangular
 
 import generated
 
 from . import coefficients, fixed_point, sonine
+from .kriging import Regression
 
 __all__ = ["BOX", "DATA", "Atlas", "AtlasSteady", "ModelError", "ROUTES", "inside", "load", "model_error"]
 __all__ += ["steady_state"]
@@ -35,16 +38,16 @@ __all__ += ["steady_state"]
 DATA = Path(__file__).resolve().parent / "data" / "atlas.json"
 BOX = {"eps_n": (0.5, 0.99), "eps_t": (-0.95, 0.95), "q": (0.1, 1.0)}
 ROUTES = ("linear", "exact", "sonine1", "sonine2", "sonine3", "atlas")
-QUANTITIES = ("cos2", "log_r", "a20", "a02", "a11", "cw2")
+QUANTITIES = ("cos2", "u", "a20", "a02", "a11", "cw2")
 # Kernel hyperparameters per quantity: (amplitude, length in eps_n, in eps_t, in q/(1 + q)),
 # maximum likelihood on the atlas (verification/atlas_loo.py `fit` checks them).
 HYPER = {
-    "cos2": (2e-3, 0.3, 0.5, 0.3),
-    "log_r": (2e-2, 0.3, 0.5, 0.3),
-    "a20": (2e-2, 0.3, 0.5, 0.3),
-    "a02": (5e-2, 0.3, 0.5, 0.3),
-    "a11": (2e-2, 0.3, 0.5, 0.3),
-    "cw2": (2e-2, 0.3, 0.5, 0.3),
+    "cos2": (0.00369, 0.695, 0.981, 0.751),
+    "u": (0.00162, 0.558, 0.982, 0.439),
+    "a20": (0.0549, 0.531, 0.849, 0.944),
+    "a02": (0.307, 0.0836, 0.189, 0.152),
+    "a11": (0.0352, 0.187, 0.394, 0.292),
+    "cw2": (0.0373, 0.372, 0.74, 0.514),
 }
 A02_UNRELIABLE_NOISE = 3.0  # the noise of an unreliable node's a02 in the fit, in its stated errors
 CHUNK = 2000  # query points per block (the kernel matrix is CHUNK x nodes)
@@ -93,12 +96,12 @@ def _check(eps_n, eps_t, q):
     return [a.ravel() for a in arrays], arrays[0].shape
 
 
-def exact_route(en, et, q):
-    """Compute ln r and <cos^2 theta> of the exact fixed point of eqs. (88) = (92) = 0.
+def baseline(en, et, q):
+    """Compute ln r and <cos^2 theta> of the exact fixed point of eqs. (88) = (92) = 0, and eta_t^2.
 
     The route ``roughgas.theory.steady_state(method="exact")`` at rough points, the baseline of
-    the interpolation (computed here from `roughgas.fixed_point`, so that theory.py can import
-    this module).
+    the interpolation (computed from `roughgas.fixed_point`, so that theory.py can import this
+    module).
 
     Parameters
     ----------
@@ -107,12 +110,39 @@ def exact_route(en, et, q):
 
     Returns
     -------
-    log_r, cos2 : numpy.ndarray
-        The exact route's ln r_inf and <cos^2 theta>_inf.
+    log_r, cos2, eta_t2 : numpy.ndarray
+        The exact route's ln r_inf and <cos^2 theta>_inf, and eta_t^2.
     """
     c, p = coefficients.scaled(en, et, q)
     lr, x = fixed_point.exact(c, p["log_eta_t"], fixed_point.log_r_inf(c, p["log_eta_t"]))
-    return lr, generated.cos2_of_x(x)["cos2"]
+    return lr, generated.cos2_of_x(x)["cos2"], np.exp(2.0 * p["log_eta_t"])
+
+
+def r_of_shift(shift, shift_err, log_r_exact, eta_t2):
+    """Compute r and its relative error from the interpolated shift of u = sinh(ln r).
+
+    The atlas interpolates r as ``shift`` = eta_t^2 (u_DSMC - u_exact) with u = sinh(ln r)
+    = (r - 1/r)/2: u is the variable of eq. (93), r = u + sqrt(1 + u^2), and eta_t^2 u stays
+    finite at the smooth limit; the shift is smooth where r itself turns from below 1 to
+    ~eta_t^-2 within a few hundredths of eps_t (there ln(r_DSMC/r_exact) has a sharp dip).
+
+    Parameters
+    ----------
+    shift, shift_err : numpy.ndarray
+        The shift eta_t^2 (u_DSMC - u_exact) and its error.
+    log_r_exact : numpy.ndarray
+        The exact route's ln r.
+    eta_t2 : numpy.ndarray
+        eta_t^2 at the points.
+
+    Returns
+    -------
+    r, r_rel_err : numpy.ndarray
+        r = exp(asinh(u)) and its relative error, shift_err / (eta_t^2 cosh(ln r)).
+    """
+    u = np.sinh(log_r_exact) + shift / eta_t2
+    lr = np.arcsinh(u)
+    return np.exp(lr), shift_err / (eta_t2 * np.sqrt(1.0 + u**2))
 
 
 def _linear_route(en, et, q):
@@ -126,8 +156,9 @@ def _linear_route(en, et, q):
 def targets(nodes):
     """The interpolated quantities at the nodes and their noise: {name: (values, errors)}.
 
-    cos2 as the DSMC's correction to the exact route, log_r as ln(r_DSMC / r_exact), the
-    cumulants as they are (a02's noise inflated by A02_UNRELIABLE_NOISE where not reliable).
+    cos2 as the DSMC's correction to the exact route, u as the shift of sinh(ln r) (see
+    `r_of_shift`), the cumulants as they are (a02's noise inflated by A02_UNRELIABLE_NOISE
+    where not reliable).
 
     Parameters
     ----------
@@ -140,11 +171,14 @@ def targets(nodes):
         {quantity: (values, one-sigma errors)} for the `QUANTITIES`.
     """
     n = nodes
-    lr_ex, c_ex = exact_route(n["eps_n"], n["eps_t"], n["q"])
+    lr_ex, c_ex, e2 = baseline(n["eps_n"], n["eps_t"], n["q"])
     a02_noise = n["a02_total"] * np.where(n["a02_reliable"], 1.0, A02_UNRELIABLE_NOISE)
     return {
         "cos2": (n["cos2"] - c_ex, n["cos2_total"]),
-        "log_r": (np.log(n["r"]) - lr_ex, n["r_total"] / n["r"]),
+        "u": (
+            e2 * (np.sinh(np.log(n["r"])) - np.sinh(lr_ex)),
+            e2 * np.cosh(np.log(n["r"])) * n["r_total"] / n["r"],
+        ),
         "a20": (n["a20"], n["a20_total"]),
         "a02": (n["a02"], a02_noise),
         "a11": (n["a11"], n["a11_total"]),
@@ -154,56 +188,6 @@ def targets(nodes):
 
 def _coords(en, et, q, scale):
     return np.column_stack([en, et, q / (1.0 + q)]) / np.asarray(scale)
-
-
-def _matern52(a, b, amplitude):
-    d = np.sqrt(np.maximum(((a[:, None, :] - b[None, :, :]) ** 2).sum(-1), 0.0)) * np.sqrt(5.0)
-    return amplitude**2 * (1.0 + d + d**2 / 3.0) * np.exp(-d)
-
-
-def _design(x):
-    return np.column_stack([np.ones(len(x)), x])
-
-
-class Regression:
-    """Gaussian-process regression of one quantity: linear mean, Matern-5/2 kernel, known noise.
-
-    Not public API: `Atlas` builds one per quantity, verification/atlas_loo.py fits their
-    hyperparameters.
-    """
-
-    def __init__(self, x, y, noise, hyper):
-        amp, *scale = hyper
-        self.amp, self.scale = amp, np.asarray(scale)
-        self.x = x / self.scale
-        w = 1.0 / noise**2
-        d = _design(self.x)
-        self.beta = np.linalg.solve(d.T @ (d * w[:, None]), d.T @ (w * y))
-        self.chol = cho_factor(_matern52(self.x, self.x, amp) + np.diag(noise**2), lower=True)
-        self.alpha = cho_solve(self.chol, y - d @ self.beta)
-        self.y, self.noise = y, noise
-
-    def predict(self, x, weights=False):
-        """Mean and standard deviation at points x (unscaled coordinates); optionally the weights."""
-        xs = x / self.scale
-        ks = _matern52(xs, self.x, self.amp)
-        mean = _design(xs) @ self.beta + ks @ self.alpha
-        v = solve_triangular(self.chol[0], ks.T, lower=True)
-        sd = np.sqrt(np.maximum(self.amp**2 - (v**2).sum(0), 0.0))
-        if weights:
-            return mean, sd, cho_solve(self.chol, ks.T).T
-        return mean, sd
-
-    def log_likelihood(self):
-        """The log marginal likelihood of the nodes (the mean held at its fit)."""
-        r = self.y - _design(self.x) @ self.beta
-        return -0.5 * r @ self.alpha - np.log(np.diag(self.chol[0])).sum() - 0.5 * len(r) * np.log(2 * np.pi)
-
-    def leave_one_out(self):
-        """Held-out mean and predictive sd (including the node's own noise) at every node."""
-        kinv = cho_solve(self.chol, np.eye(len(self.y)))
-        diag = np.diag(kinv)
-        return self.y - self.alpha / diag, np.sqrt(1.0 / diag)
 
 
 @dataclass(frozen=True)
@@ -311,7 +295,7 @@ class Atlas:
 
     def _predict(self, en, et, qq):
         """{field of AtlasSteady: flat array} at flat points inside the box."""
-        lr_ex, c_ex = exact_route(en, et, qq)
+        lr_ex, c_ex, e2 = baseline(en, et, qq)
         x = _coords(en, et, qq, 1.0)
         out = {}
         for k, proc in self.processes.items():
@@ -323,8 +307,8 @@ class Atlas:
                 mean, sd = proc.predict(x)
             out[k], out[f"{k}_err"] = mean, sd
         out["cos2"] = out["cos2"] + c_ex
-        out["r"] = np.exp(lr_ex + out.pop("log_r"))
-        out["r_err"] = out["r"] * out.pop("log_r_err")
+        out["r"], rel = r_of_shift(out.pop("u"), out.pop("u_err"), lr_ex, e2)
+        out["r_err"] = out["r"] * rel
         return out
 
     def model_error(self, route, eps_n, eps_t, q):
@@ -341,7 +325,7 @@ class Atlas:
                 ss = sonine.steady_state(en, et, qq, level=int(route[-1]), missing="nan")
                 ok, lr, cos2 = np.asarray(ss.physical, bool), ss.log_r, ss.cos2
             else:
-                lr, cos2 = (exact_route if route == "exact" else _linear_route)(en, et, qq)
+                lr, cos2 = (baseline if route == "exact" else _linear_route)(en, et, qq)[:2]
                 ok = np.ones(en.shape, bool)
             ratio = np.exp(np.where(ok, lr, 0.0)) / at.r
             out = (
@@ -385,7 +369,8 @@ def steady_state(eps_n, eps_t, q):
 
     The DSMC atlas interpolated by Gaussian-process regression (see the module's description):
     <cos^2 theta> as the DSMC's correction to the exact fixed point of eqs. (88) = (92) = 0, r as
-    ln(r_DSMC / r_exact), and the cumulants a20, a02, a11 and <(c.w)^2> themselves.
+    the shift of u = sinh(ln r) (eq. (93)'s variable; `r_of_shift`), and the cumulants a20, a02,
+    a11 and <(c.w)^2> themselves.
 
     Parameters
     ----------

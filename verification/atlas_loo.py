@@ -16,7 +16,7 @@ predicted error of cos2 <= 2.5e-4.
 import numpy as np
 from scipy.optimize import minimize
 
-from roughgas import atlas
+from roughgas import atlas, kriging
 
 GOALS = {"cos2_miss": 2e-4, "r_miss": 5e-3, "var_z": (0.7, 1.4), "cos2_err": 2.5e-4}
 Q_NODES = (0.3, 0.5)
@@ -57,7 +57,7 @@ def fit(data, quantity, start=None):
 
     def nll(logp):
         try:
-            return -atlas.Regression(x, y, e, np.exp(logp)).log_likelihood()
+            return -kriging.Regression(x, y, e, np.exp(logp)).log_likelihood()
         except np.linalg.LinAlgError:
             return 1e300
 
@@ -87,15 +87,21 @@ def _row(held_out, quantity, miss, err, total, where=None):
 def single_points(at):
     """Rows of every point held out in turn (closed form), for cos2, r and the cumulants."""
     rows = []
-    for k in ("cos2", "log_r", *CUMULANTS):
+    n = at.nodes
+    lr_ex, _, e2 = atlas.baseline(n["eps_n"], n["eps_t"], n["q"])
+    for k in ("cos2", "u", *CUMULANTS):
         p = at.processes[k]
         mean, sd = p.leave_one_out()
         err = np.sqrt(np.maximum(sd**2 - p.noise**2, 0.0))
         miss = p.y - mean
-        if k == "log_r":
-            miss, k = np.expm1(miss), "r"  # relative miss of r
+        if k == "u":  # r's relative miss and error
+            r, rel = atlas.r_of_shift(mean, err, lr_ex, e2)
+            miss, err, k = n["r"] / r - 1.0, rel, "r"
+            noise = n["r_total"] / n["r"]
+        else:
+            noise = p.noise
         reliable = at.nodes["a02_reliable"] if k == "a02" else None
-        rows.append(_row("single points", k, miss, err, p.noise, reliable))
+        rows.append(_row("single points", k, miss, err, noise, reliable))
     return rows
 
 
