@@ -133,12 +133,12 @@ def r_of_shift(shift, shift_err, log_r_exact, eta_t2):
     log_r_exact : numpy.ndarray
         The exact route's ln r.
     eta_t2 : numpy.ndarray
-        eta_t^2 at the points.
+        The square of eta_t at the points.
 
     Returns
     -------
     r, r_rel_err : numpy.ndarray
-        r = exp(asinh(u)) and its relative error, shift_err / (eta_t^2 cosh(ln r)).
+        The ratio r = exp(asinh(u)) and its relative error, shift_err / (eta_t^2 cosh(ln r)).
     """
     u = np.sinh(log_r_exact) + shift / eta_t2
     lr = np.arcsinh(u)
@@ -168,7 +168,7 @@ def targets(nodes):
     Returns
     -------
     dict
-        {quantity: (values, one-sigma errors)} for the `QUANTITIES`.
+        The values and one-sigma errors, {quantity: (values, errors)}, for the `QUANTITIES`.
     """
     n = nodes
     lr_ex, c_ex, e2 = baseline(n["eps_n"], n["eps_t"], n["q"])
@@ -203,12 +203,12 @@ class AtlasSteady:
     r, r_err : numpy.ndarray
         The temperature ratio r = R/T and its error (absolute).
     cos2, cos2_err : numpy.ndarray
-        <cos^2 theta> and its error.
+        The correlation <cos^2 theta> and its error.
     a20, a20_err, a11, a11_err, a02, a02_err : numpy.ndarray
         The fourth cumulants of the velocities, the mixed one and that of the angular velocities,
         with errors.
     cw2, cw2_err : numpy.ndarray
-        <(c.w)^2> of the reduced velocities, with its error.
+        The moment <(c.w)^2> of the reduced velocities, with its error.
     a02_reliable : numpy.ndarray
         Boolean: a02's error is trustworthy (every node the point leans on had agreeing seeds).
 
@@ -245,11 +245,11 @@ class ModelError:
     Parameters
     ----------
     cos2 : numpy.ndarray
-        ``|route - DSMC|`` of <cos^2 theta> (absolute).
+        The miss ``|route - DSMC|`` of <cos^2 theta> (absolute).
     cos2_err : numpy.ndarray
         Its uncertainty (one standard deviation: the DSMC's error and the interpolation's).
     r : numpy.ndarray
-        ``|route - DSMC| / DSMC`` of r (relative).
+        The miss ``|route - DSMC| / DSMC`` of r (relative).
     r_err : numpy.ndarray
         Its uncertainty (relative).
     """
@@ -285,7 +285,18 @@ class Atlas:
         self.processes = {k: Regression(x, y, e, self.hyper[k]) for k, (y, e) in targets(self.nodes).items()}
 
     def steady_state(self, eps_n, eps_t, q):
-        """The interpolated steady state at points of the box; see `roughgas.atlas.steady_state`."""
+        """Compute the interpolated steady state at points of the box (see `steady_state`).
+
+        Parameters
+        ----------
+        eps_n, eps_t, q : float or array_like
+            The points, inside `BOX`; they broadcast.
+
+        Returns
+        -------
+        AtlasSteady
+            The values with their errors, of the broadcast shape.
+        """
         (en, et, qq), shape = _check(eps_n, eps_t, q)
         parts = [
             self._predict(*(v[i : i + CHUNK] for v in (en, et, qq))) for i in range(0, max(en.size, 1), CHUNK)
@@ -312,7 +323,20 @@ class Atlas:
         return out
 
     def model_error(self, route, eps_n, eps_t, q):
-        """The model error of a route at points of the box; see `roughgas.atlas.model_error`."""
+        """Compute the model error of a route at points of the box (see `model_error`).
+
+        Parameters
+        ----------
+        route : {"linear", "exact", "sonine1", "sonine2", "sonine3", "atlas"}
+            The theory route.
+        eps_n, eps_t, q : float or array_like
+            The points, inside `BOX`; they broadcast.
+
+        Returns
+        -------
+        ModelError
+            cos2, cos2_err, r, r_err of the broadcast shape.
+        """
         if route not in ROUTES:
             raise ValueError(f"route must be one of {', '.join(map(repr, ROUTES))}; got {route!r}")
         (en, et, qq), shape = _check(eps_n, eps_t, q)
@@ -385,7 +409,7 @@ def steady_state(eps_n, eps_t, q):
     Returns
     -------
     AtlasSteady
-        r, cos2, a20, a11, a02, cw2 with their errors (one standard deviation, the DSMC's and
+        The values r, cos2, a20, a11, a02, cw2 with their errors (one standard deviation, the DSMC's and
         the interpolation's), and ``a02_reliable``.
 
     Raises
@@ -426,7 +450,7 @@ def model_error(route, eps_n, eps_t, q):
     Returns
     -------
     ModelError
-        cos2, cos2_err, r, r_err of the broadcast shape (numpy scalars for one point).
+        The errors cos2, cos2_err, r, r_err of the broadcast shape (numpy scalars for one point).
 
     Raises
     ------
