@@ -63,9 +63,15 @@ atlas: $(STAMP)
 stability: $(STAMP)
 	$(BIN)/python -m verification stability
 
-## figures: every scene in scenes/ with the quick preset into figures/
+## figures: every scene in scenes/ as written (its own statistics) into figures/, and the total time;
+## finished simulation steps are kept in figures/*/steps/, so a rerun costs seconds.
+## FORMATS=png,svg,pdf adds vector output (needs the run CLI's --format)
 figures: $(STAMP)
-	for s in scenes/fig*.toml; do $(BIN)/python -m roughgas run $$s --quick --out figures/$$(basename $$s .toml) || exit 1; done
+	@start=$$(date +%s); \
+	for s in scenes/fig*.toml; do \
+	  $(BIN)/python -m roughgas run $$s --out figures/$$(basename $$s .toml) $(if $(FORMATS),--format $(FORMATS),) || exit 1; \
+	done; \
+	echo "make figures: $$(( $$(date +%s) - start )) s for $$(ls scenes/fig*.toml | wc -l) scenes"
 
 ## docs: the documentation site (Sphinx, MyST, numpydoc, pydata theme) into docs/_build/html;
 ## warnings are errors, as in tests/test_docs.py
