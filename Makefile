@@ -81,7 +81,7 @@ docs: $(STAMP)
 ## bench: speed ratios (reports/bench.md) and what accuracy costs (reports/accuracy.md)
 bench: $(STAMP)
 	$(BIN)/python -m benchmarks
-	$(BIN)/python -m verification accuracy
+	$(BIN)/python -m verification accuracy --full
 
 clean-venv:
 	rm -rf $(VENV)

@@ -207,10 +207,26 @@ def figure(data, path):
     return path
 
 
-def report(progress=print, out_dir=ROOT / "reports"):
+MEASURED = ("error_model", "biases", "theory")  # the DSMC-backed parts; --full measures them anew
+
+
+def _measured(progress, out_dir, full):
+    """The DSMC-backed parts: measured (full, or no previous report), else those of accuracy.json."""
+    path = Path(out_dir) / "accuracy.json"
+    if not full and path.is_file():
+        old = json.loads(path.read_text())
+        if all(k in old for k in MEASURED):
+            progress("  accuracy: the DSMC measurements of reports/accuracy.json (--full measures them)")
+            return {k: old[k] for k in MEASURED}
     data = {"error_model": error_model(progress)}
     data["biases"], best = biases(progress)
-    data["theory"], data["ode"], data["digits"] = theory_routes(best), ode_rtol(), digits()
+    data["theory"] = theory_routes(best)
+    return data
+
+
+def report(progress=print, out_dir=ROOT / "reports", full=False):
+    data = _measured(progress, out_dir, full)
+    data["ode"], data["digits"] = ode_rtol(), digits()
     pairs = json.loads((Path(out_dir) / "cost-pairs.json").read_text())
     data["predictions"] = pairs["tables"]["pairs"]["rows"]
     notes = pairs.get("cost_model_notes", [])

@@ -29,7 +29,6 @@ ROOT = Path(__file__).resolve().parents[2]
 SCENE_MODULES = ("roughgas.scenes.scene", "roughgas.scene")  # the new home first
 MARKERS = {
     "% generated: scene-toml-reference": "scene_reference",
-    "% generated: figure-gallery": "figure_gallery",
 }
 # allowed values of a key, by the scene module's constant that declares them
 CHOICES = {
@@ -214,32 +213,6 @@ def scene_reference(app):
     unknown = sorted({s for s, _ in used} - set(secs))
     if unknown:
         logger.warning("scenes/ use sections the scene module does not know: %s", ", ".join(unknown))
-    return "\n".join(out)
-
-
-def figure_gallery(app):
-    out = []
-    for folder in sorted(p for p in (ROOT / "figures").iterdir() if p.is_dir()):
-        pngs = sorted(folder.glob("*.png"))
-        if not pngs:
-            continue
-        scene = ROOT / "scenes" / f"{folder.name}.toml"
-        if not scene.is_file():
-            logger.warning("figures/%s has no scene scenes/%s.toml", folder.name, folder.name)
-            continue
-        app.env.note_dependency(str(scene))
-        data = tomllib.loads(scene.read_text())
-        title, note = data.get("title", folder.name), data.get("note", "")
-        out += [f"(gallery-{folder.name})=", f"## {folder.name}", ""]
-        for png in pngs:
-            rel = f"../figures/{folder.name}/{png.name}"
-            out += [f"```{{figure}} {rel}", f":alt: {title}", ":width: 100%", "", md_escape(title), "```", ""]
-        line = md_escape(note) + " " if note else ""
-        out += [
-            f"{line}Made by `scenes/{scene.name}` (not executed here): "
-            f"`python -m roughgas run scenes/{scene.name} --quick --out figures/{folder.name}`.",
-            "",
-        ]
     return "\n".join(out)
 
 
