@@ -282,7 +282,10 @@ class Atlas:
         self.nodes["a02_reliable"] = self.nodes["a02_reliable"] > 0.5
         self.hyper = dict(HYPER if hyper is None else hyper)
         x = _coords(self.nodes["eps_n"], self.nodes["eps_t"], self.nodes["q"], 1.0)
-        self.processes = {k: Regression(x, y, e, self.hyper[k]) for k, (y, e) in targets(self.nodes).items()}
+        self.used, self.processes = {}, {}  # a quantity's nodes: those with a finite value and error
+        for k, (y, e) in targets(self.nodes).items():
+            ok = np.isfinite(y) & np.isfinite(e) & (e > 0)
+            self.used[k], self.processes[k] = ok, Regression(x[ok], y[ok], e[ok], self.hyper[k])
 
     def steady_state(self, eps_n, eps_t, q):
         """Compute the interpolated steady state at points of the box (see `steady_state`).
@@ -313,7 +316,8 @@ class Atlas:
             if k == "a02":
                 mean, sd, w = proc.predict(x, weights=True)
                 big = np.abs(w) >= RELIABLE_WEIGHT * np.abs(w).max(axis=1, keepdims=True)
-                out["a02_reliable"] = ~np.any(big & ~self.nodes["a02_reliable"][None, :], axis=1)
+                unreliable = ~self.nodes["a02_reliable"][self.used["a02"]]
+                out["a02_reliable"] = ~np.any(big & unreliable[None, :], axis=1)
             else:
                 mean, sd = proc.predict(x)
             out[k], out[f"{k}_err"] = mean, sd

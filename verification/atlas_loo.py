@@ -52,7 +52,8 @@ def fit(data, quantity, start=None):
         The hyperparameters at the maximum, and the log likelihood there.
     """
     base = atlas.Atlas(data, hyper=atlas.HYPER)
-    y, e = atlas.targets(base.nodes)[quantity]
+    ok = base.used[quantity]
+    y, e = (v[ok] for v in atlas.targets(base.nodes)[quantity])
     x = base.processes[quantity].x * base.processes[quantity].scale
 
     def nll(logp):
@@ -68,8 +69,9 @@ def fit(data, quantity, start=None):
 
 def _row(held_out, quantity, miss, err, total, where=None):
     """A table row: the misses, the predicted errors and z = miss / (err and DSMC in quadrature)."""
-    if where is not None:
-        miss, err, total = miss[where], err[where], total[where]
+    ok = np.isfinite(miss) & np.isfinite(err) & np.isfinite(total)
+    ok &= True if where is None else where
+    miss, err, total = miss[ok], err[ok], total[ok]
     z = miss / np.hypot(err, total)
     a = np.abs(miss)
     return {
@@ -87,20 +89,20 @@ def _row(held_out, quantity, miss, err, total, where=None):
 def single_points(at):
     """Rows of every point held out in turn (closed form), for cos2, r and the cumulants."""
     rows = []
-    n = at.nodes
-    lr_ex, _, e2 = atlas.baseline(n["eps_n"], n["eps_t"], n["q"])
     for k in ("cos2", "u", *CUMULANTS):
-        p = at.processes[k]
+        p, ok = at.processes[k], at.used[k]
+        n = {c: v[ok] for c, v in at.nodes.items()}
         mean, sd = p.leave_one_out()
         err = np.sqrt(np.maximum(sd**2 - p.noise**2, 0.0))
         miss = p.y - mean
         if k == "u":  # r's relative miss and error
+            lr_ex, _, e2 = atlas.baseline(n["eps_n"], n["eps_t"], n["q"])
             r, rel = atlas.r_of_shift(mean, err, lr_ex, e2)
             miss, err, k = n["r"] / r - 1.0, rel, "r"
             noise = n["r_total"] / n["r"]
         else:
             noise = p.noise
-        reliable = at.nodes["a02_reliable"] if k == "a02" else None
+        reliable = n["a02_reliable"] if k == "a02" else None
         rows.append(_row("single points", k, miss, err, noise, reliable))
     return rows
 
@@ -110,6 +112,8 @@ def q_node(data, q):
     pts = np.array(data["points"], float)
     col = {c: i for i, c in enumerate(data["columns"])}
     out = np.isclose(pts[:, col["q"]], q)
+    if not out.any():
+        return []
     at = atlas.Atlas(data, keep=~out)
     held = pts[out]
     v = {c: held[:, i] for c, i in col.items()}
@@ -174,7 +178,10 @@ def add_to(rep, data):
     at = atlas.Atlas(data)
     rows = single_points(at)
     for q in Q_NODES:
-        rows += q_node(data, q)
+        held = q_node(data, q)
+        if not held:
+            rep.check(f"q = {q:g} held out whole", False, "the atlas has no points at this q")
+        rows += held
     t = rep.table(
         "atlas_loo",
         "The interpolated route held out: misses (r relative), predicted errors, var(z)",
