@@ -89,6 +89,24 @@ def _print_step(s):
         )
 
 
+def _print_routes(routes):
+    """The routed scene's picks: a count per route, then per point its route, error and cost."""
+    counts = {}
+    for r in routes:
+        counts[r["route"]] = counts.get(r["route"], 0) + 1
+    print("  routes: " + ", ".join(f"{k} at {n} point(s)" for k, n in counts.items()))
+    for r in routes:
+        errs = []
+        for q, bound in r["predicted_error"].items():
+            me = r["model_error"].get(q)
+            rel = " (relative)" if q == "r" else ""
+            how = f"model error {me['error']:.2g} +- {me['uncertainty']:.2g}, bound" if me else "total error"
+            errs.append(f"{q}{rel}: {how} {bound:.2g}")
+        point = "(" + ", ".join(f"{v:g}" for v in r["point"]) + ")"
+        note = f"; {r['note']}" if r["note"] else ""
+        print(f"    {point:<22} {r['route']:<8} {r['predicted_seconds']:9.2g} s  {'; '.join(errs)}{note}")
+
+
 def _print_plan(pl, sched):
     print(
         f"{pl['scene']}: {len(pl['steps'])} steps, predicted {pl['predicted_seconds']:.1f} s of work"
@@ -102,6 +120,8 @@ def _print_plan(pl, sched):
         )
     for s in pl["steps"]:
         _print_step(s)
+    if pl.get("routes"):
+        _print_routes(pl["routes"])
     for w in pl["notes"]:
         print(f"  note: {w}")
     for w in pl["warnings"]:
@@ -118,8 +138,9 @@ def run(args):
     """Run the ``plan`` or ``run`` command.
 
     plan prints the plan (steps, error budgets, the predicted wall time on the chosen workers,
-    the steps already done in --out), as one JSON object with --json; run executes it on the
-    chosen executor and writes OUT.
+    the steps already done in --out; for a scene with an error target, per point the route
+    the planner picked, its error and its cost), as one JSON object with --json; run executes
+    it on the chosen executor and writes OUT.
 
     Parameters
     ----------

@@ -24,6 +24,8 @@ def _arrays(points):
 
 
 def _steady_state(step, en, et, q):
+    if step.method == "atlas":  # the DSMC atlas, interpolated
+        return theory.steady_state(en, et, q, method="atlas"), np.ones(len(en), bool)
     if step.method.startswith("sonine"):  # no physical root: NaN, with root = False in the table
         ss = theory.steady_state(en, et, q, method="sonine", level=int(step.method[-1]), missing="nan")
         return ss, np.atleast_1d(ss.physical)
@@ -35,7 +37,9 @@ def _steady(step):
     en, et, q = _arrays(step.points)
     ss, root = _steady_state(step, en, et, q)
     t = Table("steady")
-    lr, x, c2 = (np.atleast_1d(getattr(ss, k)) for k in ("log_r", "x", "cos2"))
+    c2 = np.atleast_1d(ss.cos2)
+    lr = np.atleast_1d(ss.log_r) if hasattr(ss, "log_r") else np.log(np.atleast_1d(ss.r))  # the atlas: r
+    x = np.atleast_1d(ss.x) if hasattr(ss, "x") else np.full(len(en), np.nan)  # the atlas has no x
     for i, p in enumerate(step.points):
         t.add(
             eps_n=p[0],

@@ -6,7 +6,10 @@ coefficients).  Simulation steps are one per (point, variant, seed) of each simu
 calls for (roughgas.sim.registry), independent of each other and priced by that simulator's own
 cost model.  For every steady mean the plan holds its error budget (budget.py): the predicted
 standard error and the transient bias left after the discard, which the planner chooses from the
-theory's relaxation.  make() changes nothing it is given; presets such as quick() transform a plan.
+theory's relaxation.  A scene with an error target of the answer (accuracy.cos2_error, r_error)
+and no sources of its own is routed (routing.py): per point the cheapest theory route whose model
+error meets the target, the DSMC at the target where none does.  make() changes nothing it is
+given; presets such as quick() transform a plan.
 """
 
 import math
@@ -16,9 +19,9 @@ import numpy as np
 
 from .. import theory
 from ..sim import CUMULANTS, SimStep, registry
-from . import budget
+from . import budget, routing
 from . import cost as cost_mod
-from .steps import CoefficientsStep, EvolveStep, Plan, RelaxationStep, SteadyStep
+from .steps import THEORY_PER_POINT, CoefficientsStep, EvolveStep, Plan, RelaxationStep, SteadyStep
 
 __all__ = [
     "make",
@@ -34,7 +37,6 @@ __all__ = [
 ]
 
 # Theory steps take milliseconds; these orders of magnitude only rank them in the plan.
-THEORY_PER_POINT = {"linear": 2e-7, "exact": 4e-6, "sonine1": 3e-4, "sonine2": 5e-4, "sonine3": 3e-3}
 THEORY_OVERHEAD = 0.002
 ODE_PER_CURVE = 0.01
 MIN_WINDOW = 20.0
@@ -83,11 +85,14 @@ def route_steps(routes, coefficients=("derived",)):
     return steps
 
 
-def _theory_steps(scene):
+def _theory_steps(scene, routes=None):
+    """The theory steps; with routes ({method: points}, a routed scene) the steady ones follow them."""
     pts, obs, th = tuple(scene.grid.points()), scene.observe, scene.theory
     n = len(pts)
     steps = []
-    if obs.steady:
+    if obs.steady and routes is not None:
+        steps += route_steps(routes)
+    elif obs.steady:
         steps += route_steps({m: pts for m in th.methods}, th.coefficients)
     if obs.coefficients:
         steps += [CoefficientsStep(c, pts, THEORY_OVERHEAD + 1e-7 * n) for c in th.coefficients]
@@ -169,13 +174,13 @@ def _explicit(rel, sec, quantities, warnings, point):
     return discard, window
 
 
-def _runs(scene, sec, eng, warnings):
-    """(point, r0, particles, tau, discard, target, budget) of every point of a section."""
+def _runs(scene, sec, eng, warnings, points=None):
+    """(point, r0, particles, tau, discard, target, budget) of every point of a section (or of points)."""
     obs = scene.observe
     quantities = tuple(k for k in budget.QUANTITIES if k in obs.steady)
     measured = tuple(k for k in obs.steady if k in CUMULANTS and k in eng.observables)
     takes = eng.targets and scene.accuracy.asked()
-    points = sec.grid.points()
+    points = sec.grid.points() if points is None else list(points)
     series_end = max(obs.series.tau) if obs.series is not None else 0.0
     for point, r0 in zip(points, _r0s(scene.initial, points)):
         rough = point[1] < 1.0
@@ -198,10 +203,11 @@ def _runs(scene, sec, eng, warnings):
         yield point, r0, particles, tau, discard, tuple(sorted(targets.items())), bud, quantities + measured
 
 
-def _sim_steps(scene, sec, cost, warnings):
+def _sim_steps(scene, sec, cost, warnings, points=None):
     """One step per (point, variant, seed) of a simulation section, priced by its engine's model."""
     eng, obs, steps = registry.get(sec.engine), scene.observe, []
-    for point, r0, particles, tau, discard, target, bud, quantities in _runs(scene, sec, eng, warnings):
+    runs = _runs(scene, sec, eng, warnings, points)
+    for point, r0, particles, tau, discard, target, bud, quantities in runs:
         for variant in eng.variants(sec):
             for seed in range(sec.seeds):
                 step = eng.step_type(
@@ -238,7 +244,11 @@ def make(scene, cost=None):
     (roughgas.scenes.budget): given N and tau, the discard is chosen from the theory's
     relaxation (eqs. (97a), (rel_time)) so that the transient bias stays below a quarter of the
     standard error; given standard-error targets, N, the window and the discard are chosen
-    at least cost.  Each simulation step is priced by its engine's cost model.  The scene is
+    at least cost.  Each simulation step is priced by its engine's cost model.  A scene with
+    an error target of the answer (accuracy.cos2_error, r_error) and no sources of its own is
+    routed (roughgas.scenes.routing): per point the cheapest theory route whose model error
+    meets the target, the DSMC at the target where none does or outside the atlas's box; the
+    plan's ``routes`` then say per point the route, its error and its cost.  The scene is
     not changed.
 
     Parameters
@@ -281,17 +291,41 @@ def make(scene, cost=None):
     >>> pl.simulations(), pl.warnings
     ([], ())
     """
-    steps, warnings, notes, startup = _theory_steps(scene), [], (), 0.0
+    if routing.active(scene):
+        return _limited(scene, _routed(scene, cost))
+    steps, warnings, notes, startup = _theory_steps(scene), routing.ignored(scene), (), 0.0
     if scene.sims:
         if cost is None:
             cost = cost_mod.load(engines=[s.engine for s in scene.sims])
         for sec in scene.sims:
             steps += _sim_steps(scene, sec, cost, warnings)
         notes, startup = cost.notes, cost.process_seconds()
-    plan = Plan(scene.title, tuple(steps), startup, tuple(warnings), tuple(notes))
+    return _limited(scene, Plan(scene.title, tuple(steps), startup, tuple(warnings), tuple(notes)))
+
+
+def _routed(scene, cost):
+    """The plan of a routed scene: each theory route on its points, the DSMC at the target on the rest."""
+    try:
+        chosen = routing.choose(scene)
+    except FileNotFoundError as exc:  # the atlas's data file
+        raise PlanError(
+            f"the error targets {scene.accuracy.errors()} need the atlas's model errors: {exc}"
+        ) from None
+    steps, warnings, notes, startup, sims = _theory_steps(scene, chosen.routes), [*chosen.warnings], (), 0, []
+    if chosen.simulated:
+        sim_scene, sec = routing.simulation(scene)
+        cost = cost_mod.load(engines=[sec.engine]) if cost is None else cost
+        sims = _sim_steps(sim_scene, sec, cost, warnings, chosen.simulated)
+        notes, startup = cost.notes, cost.process_seconds()
+    picks = routing.priced(chosen.picks, sims)
+    return Plan(scene.title, tuple(steps + sims), startup, tuple(warnings), tuple(notes), picks)
+
+
+def _limited(scene, plan):
+    """The plan, unless it is predicted to take longer than accuracy.max_seconds (PlanError)."""
     limit = scene.accuracy.max_seconds
     if limit is not None and plan.predicted_seconds > limit:
-        targets = scene.accuracy.asked()
+        targets = {**scene.accuracy.asked(), **{f"{k}_error": v for k, v in scene.accuracy.errors().items()}}
         what = f"accuracy target {targets} " if targets else "the plan "
         biggest = max(plan.simulations(), key=lambda s: s.predicted_seconds, default=None)
         raise PlanError(
@@ -338,7 +372,8 @@ def quick(plan, cost=None):
                 f"quick: {s.engine} at {s.point} runs N = {cap} instead of {s.particles}"
                 + (f"; predicted standard errors now {errs}" if errs else "")
             )
-    return replace(plan, steps=tuple(steps), warnings=tuple(warnings))
+    routes = routing.priced(plan.routes, [s for s in steps if isinstance(s, SimStep)])
+    return replace(plan, steps=tuple(steps), warnings=tuple(warnings), routes=routes)
 
 
 def schedule(plan, workers=1, done=frozenset()):

@@ -8,7 +8,8 @@ executor (executors.py: this process, a process pool or Dask), and each one is s
 OUT/steps/ (store.py) the moment it finishes, whatever the executor: a rerun reuses them and runs
 only the missing or changed ones, and says why it reruns a stored step.  results.json holds no
 wall time, so a rerun of the same plan writes the same bytes; the timings go to OUT/timings.json.
-Every output is written atomically (atomic.py).
+A routed plan (routing.py) also gets the ``answer`` table: per point the value of the route the
+planner picked and its error.  Every output is written atomically (atomic.py).
 """
 
 import csv
@@ -18,6 +19,7 @@ import sys
 import threading
 import time
 from concurrent.futures import wait
+from dataclasses import replace
 from functools import partial
 from pathlib import Path
 
@@ -26,7 +28,7 @@ from ..progress import bar as progress_bar
 from ..sim import SimStep
 from ..sim.threads import set_threads
 from . import cost as cost_mod
-from . import figures
+from . import figures, routing
 from . import plan as plan_mod
 from .execute import execute
 from .executors import SerialExecutor
@@ -290,6 +292,8 @@ def run(scene, out_dir, progress=None, plan=None, executor=None, threads=None, f
                 "reused": done[i].get("reused", False),
             }
         )
+    if plan.routes:
+        tables["answer"] = routing.answer(plan, tables)
     return _write(scene, plan, out, tables, timings, t0, notes)
 
 
@@ -313,7 +317,8 @@ def _write(scene, plan, out, tables, timings, t0, notes):
     write_text(out / "results.json", json.dumps(_deterministic(results), indent=1) + "\n")
     for name, table in tables.items():
         write_text(out / f"{name}.csv", _csv_text(table))
-    paths = figures.draw(scene, results, out) if figures.AVAILABLE else []
+    drawn = _figure_scene(scene, plan, tables)
+    paths = figures.draw(drawn, results, out) if figures.AVAILABLE and drawn is not None else []
     if not figures.AVAILABLE:
         sys.stderr.write("  no figure: matplotlib is not installed; pip install 'roughgas[plot]'\n")
     wall = time.perf_counter() - t0
@@ -324,10 +329,27 @@ def _write(scene, plan, out, tables, timings, t0, notes):
     return {**results, "timings": timings, "wall_s": wall, "figures": [str(p) for p in paths]}
 
 
+def _figure_scene(scene, plan, tables):
+    """The scene the figure is drawn for: a routed one shows each paper or Sonine route on its points.
+
+    None (no figure, with a note) where a routed plan has no such route's rows to draw.
+    """
+    if not plan.routes:
+        return scene
+    used, styled = {r.route for r in plan.routes}, {m for m, _ in figures.STYLE}
+    drawn = tuple(m for m in routing.ROUTES if m in used and m in styled)
+    if not drawn or "steady" not in tables:
+        sys.stderr.write("  no figure: the routed scene has no paper or Sonine route to draw (answer.csv)\n")
+        return None
+    return replace(scene, theory=replace(scene.theory, methods=drawn, coefficients=("derived",)))
+
+
 def _deterministic(results):
     """results.json without what depends on the machine: predicted seconds."""
     plan = dict(results["plan"])
-    plan["steps"] = [{k: v for k, v in s.items() if k != "predicted_seconds"} for s in plan["steps"]]
+    for part in ("steps", "routes"):
+        if part in plan:
+            plan[part] = [{k: v for k, v in s.items() if k != "predicted_seconds"} for s in plan[part]]
     for k in ("predicted_seconds", "startup_seconds"):
         plan.pop(k, None)
     return {**results, "plan": plan}

@@ -18,8 +18,10 @@ this table, the constants below and the simulators' registry)::
                  what only the MD shows (and adds an MD with its defaults if there is no [md])
     [accuracy]   ode_rtol; cos2_stderr, r_stderr, r_rel_stderr (standard errors, the last
                  relative to r, of a simulation that takes targets, the DSMC: the planner
-                 chooses N, the window and the discard) and max_seconds (refuse plans that
-                 cost more)
+                 chooses N, the window and the discard); cos2_error, r_error (the error of
+                 the answer itself, model error included, absolute for cos2 and relative for
+                 r: the planner picks the source per point, roughgas.scenes.routing) and
+                 max_seconds (refuse plans that cost more)
     [plot]       kind = "lines" | "map" | "map_r" | "series" | "coefficients" | "histogram" | "ratio",
                  x, y, by
 
@@ -38,8 +40,9 @@ The allowed values:
     ``"a20"``, ``"a02"``, ``"a11"``, ``"cw2"`` that only a simulation measures (its
     ``<engine>_cumulants`` table).
 ``METHODS``
-    theory.methods: ``"linear"``, ``"exact"`` (the paper's routes) and ``"sonine1"`` ..
-    ``"sonine3"`` (the Sonine closure of that level).
+    theory.methods: ``"linear"``, ``"exact"`` (the paper's routes), ``"sonine1"`` ..
+    ``"sonine3"`` (the Sonine closure of that level) and ``"atlas"`` (the DSMC atlas,
+    interpolated: roughgas.atlas).
 ``SERIES``
     observe.series.quantities: ``"r"``, ``"cos2"``, ``"T"``, ``"R"``.
 ``PLOTS``
@@ -87,12 +90,21 @@ STATIC_SECTIONS = {
     "initial": {"r0", "omega_zero", "cos2_0"},
     "observe": {"steady", "coefficients", "relaxation", "series", "histograms", "spatial"},
     "theory": {"methods", "coefficients", "correlations"},
-    "accuracy": {"ode_rtol", "cos2_stderr", "r_stderr", "r_rel_stderr", "max_seconds"},
+    "accuracy": {
+        "ode_rtol",
+        "cos2_stderr",
+        "r_stderr",
+        "r_rel_stderr",
+        "cos2_error",
+        "r_error",
+        "max_seconds",
+    },
     "plot": {"kind", "x", "y", "by"},
 }
 THEORY_STEADY = ("cos2", "r", "x")  # what every theory route gives
 STEADY = (*THEORY_STEADY, *CUMULANTS)
-METHODS = ("linear", "exact", "sonine1", "sonine2", "sonine3")  # sonineL: the Sonine closure level L
+# sonineL: the Sonine closure level L; atlas: the DSMC atlas, interpolated
+METHODS = ("linear", "exact", "sonine1", "sonine2", "sonine3", "atlas")
 SERIES = ("r", "cos2", "T", "R")
 PLOTS = ("lines", "map", "map_r", "series", "coefficients", "histogram", "ratio", "packing")
 
@@ -272,11 +284,15 @@ class Theory:
     correlations : tuple of bool
         For the time evolution: with (True) and/or without (False) the spin-velocity
         correlation.
+    explicit : bool, default False
+        Whether the scene lists theory.methods itself (its sources then win over the
+        planner's choice for an error target, `Accuracy`).
     """
 
     methods: tuple
     coefficients: tuple
     correlations: tuple
+    explicit: bool = False
 
 
 @dataclass(frozen=True)
@@ -297,6 +313,15 @@ class Accuracy:
     r_rel_stderr : float or None, default None
         Relative standard-error target of the steady r (a fraction of r), in [1e-9, 1]; r
         reaches 10^3 near the smooth limit, where an absolute target cannot be written.
+    cos2_error : float or None, default None
+        Target of the error of the answer itself, model error included: the absolute error
+        of the steady cos2, in [1e-6, 1].  The planner picks per point the cheapest source
+        that meets it (roughgas.scenes.routing): a theory route whose model error (from the
+        atlas) meets it, else the DSMC at the target.  A scene that names its sources (an
+        explicit theory.methods or a simulation section) keeps them: they win, nothing is
+        routed, and the plan warns that the target only applies to a routed scene.
+    r_error : float or None, default None
+        The same for the steady r, relative to r, in [1e-6, 1].
     """
 
     ode_rtol: float
@@ -304,6 +329,8 @@ class Accuracy:
     r_stderr: float | None = None
     max_seconds: float | None = None
     r_rel_stderr: float | None = None
+    cos2_error: float | None = None
+    r_error: float | None = None
 
     def targets(self, r_inf=None):
         """Return the standard-error targets that are set.
@@ -329,6 +356,17 @@ class Accuracy:
         """Return the targets as written in the scene: {key: value} of the keys set."""
         keys = ("cos2_stderr", "r_stderr", "r_rel_stderr")
         return {k: getattr(self, k) for k in keys if getattr(self, k) is not None}
+
+    def errors(self):
+        """Return the error targets of the answer that are set.
+
+        Returns
+        -------
+        dict
+            {"cos2": absolute error, "r": error relative to r}, only the targets set.
+        """
+        pairs = (("cos2", self.cos2_error), ("r", self.r_error))
+        return {k: v for k, v in pairs if v is not None}
 
 
 @dataclass(frozen=True)
@@ -533,6 +571,7 @@ def _theory(th):
             "theory.coefficients", th.get("coefficients", ["derived"]), ("derived", "paper")
         ),
         correlations=_choices("theory.correlations", th.get("correlations", [True]), (True, False)),
+        explicit="methods" in th,
     )
 
 
@@ -588,6 +627,12 @@ def _accuracy(acc, sims, observe):
                     f"accuracy.{k}",
                     f"targets the steady mean of {quantity}: add {quantity!r} to observe.steady",
                 )
+    for k in ("cos2_error", "r_error"):
+        if k in acc:
+            vals[k] = float(_number(f"accuracy.{k}", acc[k], 1e-6, 1.0))
+            quantity = k.split("_")[0]
+            if quantity not in observe.steady:
+                _err(f"accuracy.{k}", f"targets the steady {quantity}: add {quantity!r} to observe.steady")
     if "max_seconds" in acc:
         vals["max_seconds"] = float(_number("accuracy.max_seconds", acc["max_seconds"], 1e-3, 1e7))
     return Accuracy(**vals)

@@ -10,7 +10,17 @@ from dataclasses import dataclass
 
 from ..sim import SimStep
 
-__all__ = ["CoefficientsStep", "EvolveStep", "Plan", "RelaxationStep", "SteadyStep"]
+__all__ = ["CoefficientsStep", "EvolveStep", "Plan", "RelaxationStep", "SteadyStep", "THEORY_PER_POINT"]
+
+# Seconds per point of a steady-state route (orders of magnitude: they rank the routes and steps)
+THEORY_PER_POINT = {
+    "linear": 2e-7,
+    "exact": 4e-6,
+    "sonine1": 3e-4,
+    "sonine2": 5e-4,
+    "sonine3": 3e-3,
+    "atlas": 1e-3,  # the interpolation; its data file loads once per process (a few seconds)
+}
 
 
 @dataclass(frozen=True)
@@ -23,7 +33,8 @@ class SteadyStep:
     Parameters
     ----------
     method : str
-        ``"linear"``, ``"exact"`` or ``"sonine1"`` .. ``"sonine3"``.
+        ``"linear"``, ``"exact"``, ``"sonine1"`` .. ``"sonine3"`` or ``"atlas"`` (the DSMC
+        atlas, interpolated).
     coefficients : str
         ``"derived"`` or ``"paper"`` (the Sonine closures use the derived ones).
     points : tuple of tuple
@@ -181,6 +192,10 @@ class Plan:
         correlation times, the quick preset's smaller N).
     notes : tuple of str, default ()
         What the cost model said (rescaled to this machine's speed, a busy calibration).
+    routes : tuple, default ()
+        For a scene with an error target (accuracy.cos2_error, r_error): one
+        roughgas.scenes.routing.PointRoute per point, the source the planner picked there
+        with its error and cost; () otherwise.
     """
 
     scene: str
@@ -188,6 +203,7 @@ class Plan:
     startup_seconds: float  # the process: interpreter, imports, writing the outputs
     warnings: tuple = ()
     notes: tuple = ()  # what the cost model said (rescaled to this machine's speed, ...)
+    routes: tuple = ()  # routing.PointRoute per point of a scene with an error target
 
     def simulations(self):
         """Return the simulation steps of the plan.
@@ -212,7 +228,9 @@ class Plan:
         dict
             ``scene``, ``predicted_seconds``, ``startup_seconds``, ``steps`` (kind, what,
             predicted seconds, and the simulation steps' `roughgas.sim.SimStep.public` or the
-            theory steps' number of points), ``warnings`` and ``notes``.
+            theory steps' number of points), ``warnings``, ``notes`` and, for a routed scene,
+            ``routes`` (per point its route, model error and predicted seconds,
+            roughgas.scenes.routing.PointRoute.public).
         """
         steps = []
         for s in self.steps:
@@ -230,4 +248,6 @@ class Plan:
             "warnings": list(self.warnings),
             "notes": list(self.notes),
         }
+        if self.routes:
+            out["routes"] = [r.public() for r in self.routes]
         return out

@@ -9,7 +9,8 @@ simulator's steady table starts with the point, its own variant columns, the see
     The simulators' shared columns (roughgas.sim.rows).
 ``THEORY_SCHEMAS``
     The columns of the theory tables ``steady``, ``coefficients``, ``relaxation`` and
-    ``series_theory``.
+    ``series_theory``, and of ``answer``: the routed scene's value per point from the route the
+    planner picked (roughgas.scenes.routing), with its error (cos2 absolute, r relative).
 """
 
 import numpy as np
@@ -47,6 +48,7 @@ THEORY_SCHEMAS = {
         "log_T",
         "log_R_over_T0",
     ),
+    "answer": (*POINT, "route", "cos2", "cos2_error", "r", "r_error"),
 }
 
 
