@@ -27,9 +27,8 @@ from pathlib import Path
 
 import numpy as np
 
-import generated
-
-from . import coefficients, fixed_point, sonine
+from . import sonine
+from .atlas_fields import baseline, coords, linear_route, r_of_shift, training
 from .kriging import Regression
 
 __all__ = ["BOX", "DATA", "Atlas", "AtlasSteady", "ModelError", "ROUTES", "inside", "load", "model_error"]
@@ -38,7 +37,6 @@ __all__ += ["steady_state"]
 DATA = Path(__file__).resolve().parent / "data" / "atlas.json"
 BOX = {"eps_n": (0.5, 0.99), "eps_t": (-0.95, 0.95), "q": (0.1, 1.0)}
 ROUTES = ("linear", "exact", "sonine1", "sonine2", "sonine3", "atlas")
-QUANTITIES = ("cos2", "u", "a20", "a02", "a11", "cw2")
 # Kernel hyperparameters per quantity: (amplitude, length in eps_n, in eps_t, in q/(1 + q)),
 # maximum likelihood on the atlas (verification/atlas_loo.py `fit` checks them).
 HYPER = {
@@ -49,7 +47,6 @@ HYPER = {
     "a11": (0.0352, 0.187, 0.394, 0.292),
     "cw2": (0.0373, 0.372, 0.74, 0.514),
 }
-A02_UNRELIABLE_NOISE = 3.0  # the noise of an unreliable node's a02 in the fit, in its stated errors
 CHUNK = 2000  # query points per block (the kernel matrix is CHUNK x nodes)
 RELIABLE_WEIGHT = 0.05  # a02 is reliable where every node weighing this share of the largest is
 _TOL = 1e-12
@@ -94,100 +91,6 @@ def _check(eps_n, eps_t, q):
         if np.any(bad):
             raise ValueError(f"{name} must be in [{lo:g}, {hi:g}] ({_BOX_WORDS}); got {v[bad].ravel()[0]!r}")
     return [a.ravel() for a in arrays], arrays[0].shape
-
-
-def baseline(en, et, q):
-    """Compute ln r and <cos^2 theta> of the exact fixed point of eqs. (88) = (92) = 0, and eta_t^2.
-
-    The route ``roughgas.theory.steady_state(method="exact")`` at rough points, the baseline of
-    the interpolation (computed from `roughgas.fixed_point`, so that theory.py can import this
-    module).
-
-    Parameters
-    ----------
-    en, et, q : numpy.ndarray
-        Points inside the box, of one shape.
-
-    Returns
-    -------
-    log_r, cos2, eta_t2 : numpy.ndarray
-        The exact route's ln r_inf and <cos^2 theta>_inf, and eta_t^2.
-    """
-    c, p = coefficients.scaled(en, et, q)
-    lr, x = fixed_point.exact(c, p["log_eta_t"], fixed_point.log_r_inf(c, p["log_eta_t"]))
-    return lr, generated.cos2_of_x(x)["cos2"], np.exp(2.0 * p["log_eta_t"])
-
-
-def r_of_shift(shift, shift_err, log_r_exact, eta_t2):
-    """Compute r and its relative error from the interpolated shift of u = sinh(ln r).
-
-    The atlas interpolates r as ``shift`` = eta_t^2 (u_DSMC - u_exact) with u = sinh(ln r)
-    = (r - 1/r)/2: u is the variable of eq. (93), r = u + sqrt(1 + u^2), and eta_t^2 u stays
-    finite at the smooth limit; the shift is smooth where r itself turns from below 1 to
-    ~eta_t^-2 within a few hundredths of eps_t (there ln(r_DSMC/r_exact) has a sharp dip).
-
-    Parameters
-    ----------
-    shift, shift_err : numpy.ndarray
-        The shift eta_t^2 (u_DSMC - u_exact) and its error.
-    log_r_exact : numpy.ndarray
-        The exact route's ln r.
-    eta_t2 : numpy.ndarray
-        The square of eta_t at the points.
-
-    Returns
-    -------
-    r, r_rel_err : numpy.ndarray
-        The ratio r = exp(asinh(u)) and its relative error, shift_err / (eta_t^2 cosh(ln r)).
-    """
-    u = np.sinh(log_r_exact) + shift / eta_t2
-    lr = np.arcsinh(u)
-    return np.exp(lr), shift_err / (eta_t2 * np.sqrt(1.0 + u**2))
-
-
-def _linear_route(en, et, q):
-    """ln r and <cos^2 theta> of the paper's linear route, eqs. (93)-(96)."""
-    c, p = coefficients.scaled(en, et, q)
-    lr = fixed_point.log_r_inf(c, p["log_eta_t"])
-    P, Q = fixed_point.pq(lr, p["log_eta_t"])
-    return lr, generated.cos2_of_x(generated.x_inf_scaled(P, Q, **c)["x"])["cos2"]
-
-
-def targets(nodes):
-    """The interpolated quantities at the nodes and their noise: {name: (values, errors)}.
-
-    cos2 as the DSMC's correction to the exact route, u as the shift of sinh(ln r) (see
-    `r_of_shift`), the cumulants as they are (a02's noise inflated by A02_UNRELIABLE_NOISE
-    where not reliable).
-
-    Parameters
-    ----------
-    nodes : dict
-        Arrays of the atlas's columns at the nodes (``a02_reliable`` boolean).
-
-    Returns
-    -------
-    dict
-        The values and one-sigma errors, {quantity: (values, errors)}, for the `QUANTITIES`.
-    """
-    n = nodes
-    lr_ex, c_ex, e2 = baseline(n["eps_n"], n["eps_t"], n["q"])
-    a02_noise = n["a02_total"] * np.where(n["a02_reliable"], 1.0, A02_UNRELIABLE_NOISE)
-    return {
-        "cos2": (n["cos2"] - c_ex, n["cos2_total"]),
-        "u": (
-            e2 * (np.sinh(np.log(n["r"])) - np.sinh(lr_ex)),
-            e2 * np.cosh(np.log(n["r"])) * n["r_total"] / n["r"],
-        ),
-        "a20": (n["a20"], n["a20_total"]),
-        "a02": (n["a02"], a02_noise),
-        "a11": (n["a11"], n["a11_total"]),
-        "cw2": (n["cw2"], n["cw2_total"]),
-    }
-
-
-def _coords(en, et, q, scale):
-    return np.column_stack([en, et, q / (1.0 + q)]) / np.asarray(scale)
 
 
 @dataclass(frozen=True)
@@ -274,18 +177,10 @@ class Atlas:
     """
 
     def __init__(self, data, keep=None, hyper=None):
-        cols = data["columns"]
-        pts = np.array(data["points"], float)
-        keep = np.ones(len(pts), bool) if keep is None else np.asarray(keep, bool)
         self.data = data
-        self.nodes = {c: pts[keep, i] for i, c in enumerate(cols)}
-        self.nodes["a02_reliable"] = self.nodes["a02_reliable"] > 0.5
         self.hyper = dict(HYPER if hyper is None else hyper)
-        x = _coords(self.nodes["eps_n"], self.nodes["eps_t"], self.nodes["q"], 1.0)
-        self.used, self.processes = {}, {}  # a quantity's nodes: those with a finite value and error
-        for k, (y, e) in targets(self.nodes).items():
-            ok = np.isfinite(y) & np.isfinite(e) & (e > 0)
-            self.used[k], self.processes[k] = ok, Regression(x[ok], y[ok], e[ok], self.hyper[k])
+        self.nodes, self.used, self.training = training(data, keep)
+        self.processes = {k: Regression(*v, self.hyper[k]) for k, v in self.training.items()}
 
     def steady_state(self, eps_n, eps_t, q):
         """Compute the interpolated steady state at points of the box (see `steady_state`).
@@ -310,7 +205,7 @@ class Atlas:
     def _predict(self, en, et, qq):
         """{field of AtlasSteady: flat array} at flat points inside the box."""
         lr_ex, c_ex, e2 = baseline(en, et, qq)
-        x = _coords(en, et, qq, 1.0)
+        x = coords(en, et, qq)
         out = {}
         for k, proc in self.processes.items():
             if k == "a02":
@@ -353,7 +248,7 @@ class Atlas:
                 ss = sonine.steady_state(en, et, qq, level=int(route[-1]), missing="nan")
                 ok, lr, cos2 = np.asarray(ss.physical, bool), ss.log_r, ss.cos2
             else:
-                lr, cos2 = (baseline if route == "exact" else _linear_route)(en, et, qq)[:2]
+                lr, cos2 = (baseline if route == "exact" else linear_route)(en, et, qq)[:2]
                 ok = np.ones(en.shape, bool)
             ratio = np.exp(np.where(ok, lr, 0.0)) / at.r
             out = (

@@ -8,7 +8,7 @@ import json
 import numpy as np
 import pytest
 
-from roughgas import atlas, sonine, theory
+from roughgas import atlas, atlas_fields, sonine, theory
 
 if not atlas.DATA.is_file():
     pytest.skip(
@@ -53,7 +53,7 @@ def test_rebuilt_held_out_equals_closed_form_leave_one_out(data, held_out):
     pts = np.array(data["points"], float)
     idx = [int(np.argmin(np.abs(pts[:, :3] - p[:3]).sum(1))) for p in held]
     ss = at.steady_state(held[:, 0], held[:, 1], held[:, 2])
-    exact_cos2 = atlas.baseline(held[:, 0], held[:, 1], held[:, 2])[1]
+    exact_cos2 = atlas_fields.baseline(held[:, 0], held[:, 1], held[:, 2])[1]
     # the linear mean is refitted without the points: agreement to a small share of the error
     assert np.allclose(ss.cos2 - exact_cos2, mean[idx], atol=0.2 * float(ss.cos2_err.min()))
 
@@ -110,7 +110,7 @@ def test_theory_facade_is_the_atlas():
 
 
 def test_baseline_is_the_exact_route():
-    lr, cos2, _ = atlas.baseline(np.array([0.6, 0.9]), np.array([-0.3, 0.8]), np.array([0.2, 1.0]))
+    lr, cos2, _ = atlas_fields.baseline(np.array([0.6, 0.9]), np.array([-0.3, 0.8]), np.array([0.2, 1.0]))
     ex = theory.steady_state([0.6, 0.9], [-0.3, 0.8], [0.2, 1.0], method="exact")
     np.testing.assert_allclose(lr, ex.log_r, rtol=0, atol=1e-13)
     np.testing.assert_allclose(cos2, ex.cos2, rtol=0, atol=1e-15)

@@ -16,7 +16,7 @@ predicted error of cos2 <= 2.5e-4.
 import numpy as np
 from scipy.optimize import minimize
 
-from roughgas import atlas, kriging
+from roughgas import atlas, atlas_fields, kriging
 
 GOALS = {"cos2_miss": 2e-4, "r_miss": 5e-3, "var_z": (0.7, 1.4), "cos2_err": 2.5e-4}
 Q_NODES = (0.3, 0.5)
@@ -42,7 +42,7 @@ def fit(data, quantity, start=None):
     data : dict
         The decoded atlas data file.
     quantity : str
-        One of roughgas.atlas.QUANTITIES.
+        One of roughgas.atlas_fields.QUANTITIES.
     start : sequence of float, optional
         Starting (amplitude, length in eps_n, eps_t, q/(1 + q)); default roughgas.atlas.HYPER.
 
@@ -51,10 +51,7 @@ def fit(data, quantity, start=None):
     tuple
         The hyperparameters at the maximum, and the log likelihood there.
     """
-    base = atlas.Atlas(data, hyper=atlas.HYPER)
-    ok = base.used[quantity]
-    y, e = (v[ok] for v in atlas.targets(base.nodes)[quantity])
-    x = base.processes[quantity].x * base.processes[quantity].scale
+    x, y, e = atlas_fields.training(data)[2][quantity]
 
     def nll(logp):
         try:
@@ -72,6 +69,9 @@ def _row(held_out, quantity, miss, err, total, where=None):
     ok = np.isfinite(miss) & np.isfinite(err) & np.isfinite(total)
     ok &= True if where is None else where
     miss, err, total = miss[ok], err[ok], total[ok]
+    if not len(miss):
+        nan = float("nan")
+        return dict(zip([c[0] for c in COLUMNS], [held_out, quantity, 0, nan, nan, nan, nan, 0]))
     z = miss / np.hypot(err, total)
     a = np.abs(miss)
     return {
@@ -96,8 +96,8 @@ def single_points(at):
         err = np.sqrt(np.maximum(sd**2 - p.noise**2, 0.0))
         miss = p.y - mean
         if k == "u":  # r's relative miss and error
-            lr_ex, _, e2 = atlas.baseline(n["eps_n"], n["eps_t"], n["q"])
-            r, rel = atlas.r_of_shift(mean, err, lr_ex, e2)
+            lr_ex, _, e2 = atlas_fields.baseline(n["eps_n"], n["eps_t"], n["q"])
+            r, rel = atlas_fields.r_of_shift(mean, err, lr_ex, e2)
             miss, err, k = n["r"] / r - 1.0, rel, "r"
             noise = n["r_total"] / n["r"]
         else:
@@ -207,7 +207,7 @@ def hyper_table(rep, data):
         "Kernel hyperparameters (amplitude; lengths in eps_n, eps_t, q/(1+q)): committed and fitted",
         [("quantity", "quantity", ""), ("committed", "committed", ""), ("fitted", "fitted", "")],
     )
-    for k in atlas.QUANTITIES:
+    for k in atlas_fields.QUANTITIES:
         best, _ = fit(data, k)
         t.add(
             quantity=k,
