@@ -48,7 +48,7 @@ HYPER = {
     "cw2": (0.0373, 0.372, 0.74, 0.514),
 }
 CHUNK = 2000  # query points per block (the kernel matrix is CHUNK x nodes)
-RELIABLE_WEIGHT = 0.05  # a02 is reliable where every node weighing this share of the largest is
+RELIABLE_WEIGHT = 0.2  # a02 is reliable where every node weighing this share of the heaviest is
 _TOL = 1e-12
 _BOX_WORDS = "the atlas box: eps_n in [0.5, 0.99], eps_t in [-0.95, 0.95], q in [0.1, 1]"
 
@@ -113,7 +113,8 @@ class AtlasSteady:
     cw2, cw2_err : numpy.ndarray
         The moment <(c.w)^2> of the reduced velocities, with its error.
     a02_reliable : numpy.ndarray
-        Boolean: a02's error is trustworthy (every node the point leans on had agreeing seeds).
+        Boolean: a02's error is trustworthy: every node the point leans on (weight in the
+        interpolation at least RELIABLE_WEIGHT of the heaviest) had agreeing seeds.
 
     Examples
     --------
