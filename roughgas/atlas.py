@@ -235,7 +235,7 @@ class Atlas:
         Returns
         -------
         ModelError
-            cos2, cos2_err, r, r_err of the broadcast shape.
+            The errors cos2, cos2_err, r, r_err, of the broadcast shape.
         """
         if route not in ROUTES:
             raise ValueError(f"route must be one of {', '.join(map(repr, ROUTES))}; got {route!r}")
