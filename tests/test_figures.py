@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 import tomllib
 
-from roughgas.scenes import figures, histstats, runner
+from roughgas.scenes import figures, histstats, plots, runner
 from roughgas.scenes import scene as scene_mod
 
 Legend = pytest.importorskip("matplotlib.legend").Legend
@@ -153,7 +153,7 @@ def test_figure_renders_from_what_it_reads(made, stem):
         _fits(sc, res, fig)
         _check_layout(fig)
     finally:
-        figures.plt.close(fig)
+        plots.pyplot().close(fig)
 
 
 def test_formats_are_byte_stable(made, tmp_path):

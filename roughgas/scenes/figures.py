@@ -30,15 +30,7 @@ from .tables import COEFFICIENT_NAMES
 
 __all__ = ["AVAILABLE", "FORMATS", "LABEL", "STYLE", "draw", "reads", "render"]
 
-try:  # the optional 'plot' extra
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    AVAILABLE = True
-except ImportError:
-    AVAILABLE = False
+AVAILABLE = plots.AVAILABLE  # the optional 'plot' extra; matplotlib is imported at the first figure
 
 FORMATS = ("png", "svg", "pdf")
 # what makes the bytes stable: no version or date in the metadata, a fixed SVG id salt
@@ -75,6 +67,7 @@ def render(scene, results):
         The figure; close it with matplotlib.pyplot.close.
     """
     kind = scene.plot.kind
+    plt = plots.pyplot()
     with plt.rc_context(RC):
         fig = plt.figure(figsize=SIZES.get(kind, (7.5, 8)), layout="constrained")
         if kind == "histogram":
@@ -132,7 +125,7 @@ def reads(scene):
 
 
 def _save(fig, path, fmt):
-    with plt.rc_context(RC), replacing(path, "wb") as fh:
+    with plots.pyplot().rc_context(RC), replacing(path, "wb") as fh:
         fig.savefig(fh, format=fmt, dpi=DPI, metadata=METADATA[fmt])
 
 
@@ -178,5 +171,5 @@ def draw(scene, results, out_dir, formats=("png",)):
             paths.append(out / f"{stem}.{fmt}")
             _save(fig, paths[-1], fmt)
     finally:
-        plt.close(fig)
+        plots.pyplot().close(fig)
     return paths

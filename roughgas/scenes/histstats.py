@@ -20,7 +20,6 @@ class carries 3.66 times the amplitude of all particles, the slow one 0.081 time
 import math
 
 import numpy as np
-from scipy import stats as sps
 
 __all__ = ["CLASSES", "FLAT_P", "class_factor", "combine", "describe", "stats"]
 
@@ -42,6 +41,8 @@ def class_factor(cls):
     float
         The factor; the class amplitude of the ansatz is A k_C² (k for ``|v|`` and for ``|ω|``).
     """
+    from scipy import stats as sps  # noqa: PLC0415  (slow to import: only for Fig. 10)
+
     lo, hi = sps.chi(3).ppf([1 / 3, 2 / 3])
     return {"all": 1.0, "fast": 3 * sps.chi(5).sf(hi), "slow": 3 * sps.chi(5).cdf(lo)}[cls]
 
@@ -108,6 +109,8 @@ def _p2_bins(edges):
 
 def _chi2(resid, sigma):
     chi2, dof = float(np.sum((resid / sigma) ** 2)), len(resid) - 1
+    from scipy import stats as sps  # noqa: PLC0415
+
     return chi2, dof, float(sps.chi2.sf(chi2, dof))
 
 

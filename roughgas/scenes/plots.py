@@ -11,20 +11,27 @@ outside the axes, and the theory-only panels (coefficients, maps, ratios, theory
     The columns of a parameter point: ``eps_n``, ``eps_t``, ``q``.
 """
 
+import importlib.util
+
 import numpy as np
 
 from .tables import COEFFICIENT_NAMES
 
-try:  # the optional 'plot' extra; roughgas.scenes.figures.AVAILABLE says whether it is there
-    import matplotlib
+AVAILABLE = importlib.util.find_spec("matplotlib") is not None  # the optional 'plot' extra
+
+
+def pyplot():
+    """matplotlib.pyplot on the Agg backend, imported at the first figure (not at start-up)."""
+    import matplotlib  # noqa: PLC0415  (optional and slow to import: only when drawing)
 
     matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    from matplotlib.lines import Line2D
-except ImportError:
-    matplotlib = plt = Line2D = None
+    import matplotlib.pyplot as plt  # noqa: PLC0415
+
+    return plt
+
 
 __all__ = [
+    *("AVAILABLE", "pyplot"),
     *("LABEL", "POINT", "ROUTE", "STYLE", "cols", "coefficients", "floats", "key", "legend"),
     *("lines_theory", "maps", "palette", "ratio"),
 ]
@@ -72,7 +79,7 @@ def floats(a):
 
 
 def palette():
-    return plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    return pyplot().rcParams["axes.prop_cycle"].by_key()["color"]
 
 
 def legend(ax, handles, title=None, below=False):
@@ -91,6 +98,8 @@ def legend(ax, handles, title=None, below=False):
 
 
 def key(label, color="k", ls="-", marker=None, **kw):
+    from matplotlib.lines import Line2D  # noqa: PLC0415  (optional)
+
     return Line2D([], [], color=color, linestyle=ls, marker=marker, label=label, **kw)
 
 
@@ -140,7 +149,9 @@ def maps(scene, results, fig, as_r=False):
         levels = np.concatenate(
             [np.linspace(min(lo, 1 / 3 - 1e-6), 1 / 3, 21), np.linspace(1 / 3, hi, 6)[1:]]
         )
-        norm = matplotlib.colors.TwoSlopeNorm(1 / 3, levels[0], levels[-1])
+        from matplotlib.colors import TwoSlopeNorm  # noqa: PLC0415  (optional)
+
+        norm = TwoSlopeNorm(1 / 3, levels[0], levels[-1])
         cs = ax.contourf(X, Y, Z, levels=levels, cmap="coolwarm", norm=norm)
         ax.contour(X, Y, Z - 1 / 3, levels=[0], colors="k", linewidths=1.0)
         if as_r:  # lines of constant eps_n are rows of the grid: drawn exactly
