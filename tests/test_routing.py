@@ -240,6 +240,9 @@ def test_the_answer_of_a_simulated_point_is_its_seeds_mean_with_its_total_error(
     assert got["route"] == "dsmc" and got["cos2"] == 0.3284 and got["r"] == 0.33
     assert got["cos2_error"] == pytest.approx(math.hypot(1e-4, b["cos2"].bias, b["cos2"].finite_n), rel=1e-9)
     assert got["r_error"] == pytest.approx(math.hypot(1e-3, b["r"].bias, b["r"].finite_n) / 0.33, rel=1e-9)
+    t.rows[0][t.columns.index("r")] = t.rows[0][t.columns.index("r_err")] = None  # r not observed
+    (got,) = [dict(zip(tables.schema("answer"), r)) for r in routing.answer(pl, {"dsmc_steady": t}).rows]
+    assert got["cos2"] == 0.3284 and math.isnan(got["r"]) and math.isnan(got["r_error"])
 
 
 def test_quick_reprices_the_simulated_points(fake_atlas, fixed_cost):
@@ -260,6 +263,7 @@ OUTSIDE_EPS_N = (0.3, 0.4, 0.4)  # eps_n < 0.5
 
 @pytest.fixture
 def real_atlas(monkeypatch):
+    """The packaged atlas, or the data file $ROUGHGAS_TEST_ATLAS names (e.g. one of a partial run)."""
     data = Path(os.environ.get("ROUGHGAS_TEST_ATLAS", atlas.DATA))
     if not data.is_file():
         pytest.skip(f"no atlas data file {data} (python -m verification atlas writes it)")

@@ -14,7 +14,8 @@ seconds of the process, as the prediction counts them: start-up, kernels, steps,
     Plans predicted to take less are run and timed: 60 seconds.
 
 `rows` returns one dict per target; `table` the verification table (target, routes used,
-predicted and measured seconds).  ``python -m verification.routes_cost`` prints it.
+predicted and measured seconds).  ``python -m verification.routes_cost [ATLAS_JSON]`` prints
+both tables, for the whole sweep and for its points inside the atlas's box.
 """
 
 import subprocess
@@ -88,18 +89,22 @@ def _toml(data):
     return "\n".join(top) + "\n\n" + "\n\n".join(secs) + "\n"
 
 
-def _measure(data):
+# `python -m roughgas run SCENE --out OUT`, with the atlas's data file first (argv[3]; "": the packaged)
+_RUN = (
+    "import sys; from pathlib import Path; from roughgas import atlas; from roughgas.__main__ import main\n"
+    "atlas.DATA = Path(sys.argv[3]) if sys.argv[3] else atlas.DATA\n"
+    "sys.exit(main(['run', sys.argv[1], '--out', sys.argv[2]]))"
+)
+
+
+def _measure(data, atlas_data=None):
     """Wall seconds of ``python -m roughgas run`` of a scene, in its own process."""
     with tempfile.TemporaryDirectory() as tmp:
         path = Path(tmp) / "sweep.toml"
         path.write_text(_toml(data))
+        cmd = [sys.executable, "-c", _RUN, str(path), str(Path(tmp) / "out"), str(atlas_data or "")]
         t0 = time.perf_counter()
-        proc = subprocess.run(
-            [sys.executable, "-m", "roughgas", "run", str(path), "--out", str(Path(tmp) / "out")],
-            cwd=ROOT,
-            capture_output=True,
-            text=True,
-        )
+        proc = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True)
         wall = time.perf_counter() - t0
     if proc.returncode != 0:
         raise RuntimeError(f"the sweep's run failed: {proc.stderr[-2000:]}")
@@ -113,7 +118,7 @@ def _counts(pl):
     return {k: counts[k] for k in _ORDER if k in counts}
 
 
-def _row(target, data, model, measure_below, measure):
+def _row(target, data, model, measure_below, measure, atlas_data):
     t0 = time.perf_counter()
     pl = plan.make(scene.parse(data, SCENE), cost=model)
     planning = time.perf_counter() - t0
@@ -130,12 +135,12 @@ def _row(target, data, model, measure_below, measure):
         "predicted_seconds": predicted,
     }
     if measure and predicted < measure_below:
-        return {**row, "measured_seconds": _measure(data), "note": ""}
+        return {**row, "measured_seconds": _measure(data, atlas_data), "note": ""}
     why = f"{predicted / 3600:.3g} h" if predicted > 3600 else f"{predicted:.3g} s"
     return {**row, "measured_seconds": None, "note": f"not run: predicted {why}"}
 
 
-def rows(targets=TARGETS, model=None, measure_below=MEASURE_BELOW, measure=True, box=False):
+def rows(targets=TARGETS, model=None, measure_below=MEASURE_BELOW, measure=True, box=False, atlas_data=None):
     """Plan Fig. 2's sweep at each target and time the plans that are cheap enough.
 
     Parameters
@@ -150,6 +155,9 @@ def rows(targets=TARGETS, model=None, measure_below=MEASURE_BELOW, measure=True,
         False: plan only.
     box : bool, default False
         The sweep's points inside the atlas's box only (`sweep`).
+    atlas_data : str or pathlib.Path or None, default None
+        The atlas's data file, for this process and the timed runs (None: the packaged one,
+        roughgas/data/atlas.json).
 
     Returns
     -------
@@ -161,7 +169,14 @@ def rows(targets=TARGETS, model=None, measure_below=MEASURE_BELOW, measure=True,
         not run) and ``note`` (why not run).
     """
     model = model or cost.load(engines=["dsmc"])
-    return [_row(t, sweep(t, box), model, measure_below, measure) for t in targets]
+    packaged = atlas.DATA
+    atlas.DATA = Path(atlas_data) if atlas_data is not None else packaged
+    atlas.load.cache_clear()
+    try:
+        return [_row(t, sweep(t, box), model, measure_below, measure, atlas_data) for t in targets]
+    finally:
+        atlas.DATA = packaged
+        atlas.load.cache_clear()
 
 
 def _routes_text(counts):
@@ -212,11 +227,21 @@ def table(found, box=False):
     return t
 
 
-def main():
-    """Print both tables as markdown: the whole sweep, and its points inside the box (runs the cheap)."""
-    print(table(rows()).markdown())
+def main(argv=None):
+    """Print both tables as markdown: the whole sweep, and its points inside the box (runs the cheap).
+
+    Parameters
+    ----------
+    argv : list of str or None, default None
+        ``[atlas data file]``: another atlas than the packaged one (None: sys.argv[1:]).
+    """
+    args = sys.argv[1:] if argv is None else argv
+    data, model = (args[0] if args else None), cost.load(engines=["dsmc"])
+    print(table(rows(model=model, atlas_data=data)).markdown())
     print()
-    print(table(rows(box=True), box=True).markdown())
+    print(table(rows(model=model, box=True, atlas_data=data), box=True).markdown())
+    for n in model.notes:  # e.g. rescaled to this machine's speed now (a busy machine)
+        print(f"\ncost model: {n}")
 
 
 if __name__ == "__main__":

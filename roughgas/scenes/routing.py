@@ -315,6 +315,10 @@ def _theory_answer(pk, rows):
     return cos2, err.get("cos2", math.nan), r, err.get("r", math.nan)
 
 
+def _num(v):
+    return math.nan if v is None else float(v)
+
+
 def _sim_answer(pk, rows, steps):
     """The seeds' mean and its total error: the measured standard error and the budget's biases."""
     mine = rows.get(pk.point, [])
@@ -322,9 +326,9 @@ def _sim_answer(pk, rows, steps):
         return (math.nan,) * 4
     n, out = len(mine), []
     budgets = {b.quantity: b for b in steps[0].budget}
-    for k in ("cos2", "r"):
-        mean = sum(m[k] for m in mine) / n
-        se = math.sqrt(sum(m[f"{k}_err"] ** 2 for m in mine)) / n
+    for k in ("cos2", "r"):  # a quantity not observed has None (or NaN) in the rows
+        mean = sum(_num(m[k]) for m in mine) / n
+        se = math.sqrt(sum(_num(m[f"{k}_err"]) ** 2 for m in mine)) / n
         b = budgets.get(k)
         total = math.sqrt(se**2 + b.bias**2 + b.finite_n**2) if b else math.nan
         out += [mean, total / mean if k == "r" else total]
