@@ -230,3 +230,14 @@ def test_histogram_stats_recover_a_known_amplitude():
     assert fast["p_flat"] < 1e-10 and slow["p_flat"] > 1e-3
     assert p["verdict"].startswith("the paper's claim (fast peaked at cos θ = 0, slow flat) holds")
     assert histstats.stats(_synthetic(0.0, cos2))["points"][0]["verdict"].count("does not hold") == 1
+
+
+def test_format_option_parses_and_refuses(tmp_path):
+    import argparse
+
+    from roughgas.scenes import cli
+
+    assert cli.formats("png, SVG,pdf,png") == ("png", "svg", "pdf")
+    for bad in ("gif", "", "png,jpeg"):
+        with pytest.raises(argparse.ArgumentTypeError, match="png, svg, pdf"):
+            cli.formats(bad)

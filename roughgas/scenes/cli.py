@@ -7,7 +7,7 @@ import argparse
 import json
 import sys
 
-from . import executors, runner
+from . import executors, figures, runner
 from . import plan as plan_mod
 from .scene import load
 
@@ -75,6 +75,20 @@ def add_parsers(sub):
                 "--out", required=True, help="output folder (finished steps are kept in OUT/steps/)"
             )
             p.add_argument("--fresh", action="store_true", help="ignore the steps finished in --out")
+            p.add_argument(
+                "--format",
+                type=formats,
+                default=("png",),
+                help="figure formats, comma-separated, from png, svg, pdf (default: png)",
+            )
+
+
+def formats(text):
+    """The --format option: comma-separated figure formats from figures.FORMATS."""
+    out = tuple(dict.fromkeys(f.strip().lower() for f in text.split(",") if f.strip()))
+    if not out or any(f not in figures.FORMATS for f in out):
+        raise argparse.ArgumentTypeError(f"allowed: {', '.join(figures.FORMATS)}; got {text!r}")
+    return out
 
 
 def _print_step(s):
@@ -184,7 +198,13 @@ def run(args):
     ex, close, n, t = executors.make(args.workers, args.dask, args.threads)
     try:
         res = runner.run(
-            sc, args.out, plan=pl, executor=ex, threads=t if n > 1 or args.dask else None, fresh=args.fresh
+            sc,
+            args.out,
+            plan=pl,
+            executor=ex,
+            threads=t if n > 1 or args.dask else None,
+            fresh=args.fresh,
+            formats=args.format,
         )
     finally:
         close()

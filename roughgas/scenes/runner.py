@@ -202,7 +202,17 @@ def _simulate(steps, store, executor, threads, fresh, bar, notes):
     return col.results
 
 
-def run(scene, out_dir, progress=None, plan=None, executor=None, threads=None, fresh=False, quick=False):
+def run(
+    scene,
+    out_dir,
+    progress=None,
+    plan=None,
+    executor=None,
+    threads=None,
+    fresh=False,
+    quick=False,
+    formats=("png",),
+):
     """Run a scene: execute its plan and write results.json, a CSV per table and a figure.
 
     Theory steps run in this process; simulation steps go to the executor, and each one is
@@ -230,6 +240,8 @@ def run(scene, out_dir, progress=None, plan=None, executor=None, threads=None, f
         Ignore the steps stored in OUT/steps/ and run them again.
     quick : bool, default False
         With plan=None: plan with the quick preset.
+    formats : tuple of str, default ("png",)
+        The figure's formats, from roughgas.scenes.figures.FORMATS (png, svg, pdf).
 
     Returns
     -------
@@ -294,7 +306,7 @@ def run(scene, out_dir, progress=None, plan=None, executor=None, threads=None, f
         )
     if plan.routes:
         tables["answer"] = routing.answer(plan, tables)
-    return _write(scene, plan, out, tables, timings, t0, notes)
+    return _write(scene, plan, out, tables, timings, t0, notes, formats)
 
 
 def _csv_text(table):
@@ -305,7 +317,7 @@ def _csv_text(table):
     return buf.getvalue()
 
 
-def _write(scene, plan, out, tables, timings, t0, notes):
+def _write(scene, plan, out, tables, timings, t0, notes, formats=("png",)):
     pub = plan.public()
     pub.pop("notes")  # machine-dependent; kept in timings.json
     results = {
@@ -318,7 +330,7 @@ def _write(scene, plan, out, tables, timings, t0, notes):
     for name, table in tables.items():
         write_text(out / f"{name}.csv", _csv_text(table))
     drawn = _figure_scene(scene, plan, tables)
-    paths = figures.draw(drawn, results, out) if figures.AVAILABLE and drawn is not None else []
+    paths = figures.draw(drawn, results, out, formats) if figures.AVAILABLE and drawn is not None else []
     if not figures.AVAILABLE:
         sys.stderr.write("  no figure: matplotlib is not installed; pip install 'roughgas[plot]'\n")
     wall = time.perf_counter() - t0
