@@ -7,16 +7,23 @@
   point's DSMC error in quadrature);
 - the q nodes 0.3 and 0.5 held out whole (the interpolant rebuilt without them predicts them);
 - the kernel hyperparameters: the committed ones of roughgas.atlas.HYPER against the maximum
-  of the likelihood on this atlas (`fit`).
+  of the likelihood on this atlas (`hyper_table`; ``python -m verification.atlas_loo [file]``
+  prints the fitted HYPER to commit, and the checks).
 
 The criteria: median miss of cos2 <= 2e-4, of r <= 0.5 %, var(z) in [0.7, 1.4], median
 predicted error of cos2 <= 2.5e-4.
 """
 
+import json
+import sys
+from pathlib import Path
+
 import numpy as np
 from scipy.optimize import minimize
 
 from roughgas import atlas, atlas_fields, kriging
+
+from .tables import Report
 
 GOALS = {"cos2_miss": 2e-4, "r_miss": 5e-3, "var_z": (0.7, 1.4), "cos2_err": 2.5e-4}
 Q_NODES = (0.3, 0.5)
@@ -200,6 +207,15 @@ def add_to(rep, data):
     return rows
 
 
+def fitted(data):
+    """{quantity: hyperparameters} at the likelihood's maximum, from two starts each."""
+    out = {}
+    for k in atlas_fields.QUANTITIES:
+        starts = (atlas.HYPER[k], (3 * atlas.HYPER[k][0], 1.0, 1.0, 1.0))
+        out[k] = max((fit(data, k, start=s) for s in starts), key=lambda b: b[1])[0]
+    return out
+
+
 def hyper_table(rep, data):
     """Append the committed hyperparameters and the likelihood's maximum on this atlas."""
     t = rep.table(
@@ -207,10 +223,28 @@ def hyper_table(rep, data):
         "Kernel hyperparameters (amplitude; lengths in eps_n, eps_t, q/(1+q)): committed and fitted",
         [("quantity", "quantity", ""), ("committed", "committed", ""), ("fitted", "fitted", "")],
     )
-    for k in atlas_fields.QUANTITIES:
-        best, _ = fit(data, k)
+    for k, best in fitted(data).items():
         t.add(
             quantity=k,
             committed=", ".join(f"{v:.3g}" for v in atlas.HYPER[k]),
             fitted=", ".join(f"{v:.3g}" for v in best),
         )
+
+
+def main(argv=None):
+    """``python -m verification.atlas_loo [atlas.json]``: print the fitted HYPER and the LOO checks."""
+    path = Path(argv[0] if argv else atlas.DATA)
+    data = json.loads(path.read_text())
+    best = fitted(data)
+    print("HYPER = {")
+    for k, v in best.items():
+        print(f'    "{k}": ({", ".join(f"{x:.3g}" for x in v)}),')
+    print("}")
+    rep = Report("atlas-loo", "The interpolated route held out")
+    add_to(rep, data)
+    print(rep.markdown())
+    return 0 if rep.passed else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
