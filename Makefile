@@ -33,12 +33,12 @@ check: $(STAMP)
 
 ## test: the test suite (long validations excluded); freshness of generated/ is one of its tests
 test: $(STAMP)
-	$(BIN)/python -m pytest -m "not validate" -q
+	OPENBLAS_NUM_THREADS=1 $(BIN)/python -m pytest -m "not validate" -q
 
 ## quick: the test suite without the statistical runs (marker 'slow'); the derivation and the cost
 ## calibration persist in .cache/tests between runs
 quick: $(STAMP)
-	ROUGHGAS_TEST_CACHE=$(CURDIR)/.cache/tests $(BIN)/python -m pytest -m "not slow and not validate" -q
+	OPENBLAS_NUM_THREADS=1 ROUGHGAS_TEST_CACHE=$(CURDIR)/.cache/tests $(BIN)/python -m pytest -m "not slow and not validate" -q
 
 lint: $(STAMP)
 	$(BIN)/ruff check .

@@ -57,7 +57,7 @@ API_MODULES = ("roughgas.theory", "roughgas.parameters", "roughgas.coefficients"
                "roughgas.sim.protocol", "roughgas.sim.registry", "roughgas.scenes", "roughgas.scenes.scene",
                "roughgas.scenes.plan", "roughgas.scenes.runner", "roughgas.scenes.budget",
                "roughgas.scenes.cost", "roughgas.scenes.executors", "roughgas.scenes.store",
-               "generated")  # fmt: skip
+               "roughgas.atlas", "generated")  # fmt: skip
 
 
 def _imported_names():

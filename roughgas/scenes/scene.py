@@ -353,7 +353,13 @@ class Accuracy:
         return out
 
     def asked(self):
-        """Return the targets as written in the scene: {key: value} of the keys set."""
+        """Return the standard-error targets as written in the scene.
+
+        Returns
+        -------
+        dict
+            {key: value} of the keys ``cos2_stderr``, ``r_stderr``, ``r_rel_stderr`` that are set.
+        """
         keys = ("cos2_stderr", "r_stderr", "r_rel_stderr")
         return {k: getattr(self, k) for k in keys if getattr(self, k) is not None}
 
