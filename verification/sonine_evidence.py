@@ -35,6 +35,7 @@ from roughgas.collision import collide
 from roughgas.parameters import etas
 
 from . import montecarlo as mc
+from . import smooth_route, spin_tail
 from .cache import cached
 from .tables import Report
 
@@ -402,9 +403,14 @@ def report(progress=print, full=False):
         ],
         note=(
             "Without a physical root the rotational fourth moment does not relax (d(da02/dτ)/da02 ≥ 0 at"
-            " level 1): the spin distribution grows an algebraic tail, near the smooth limit ε_t → +1 and"
-            " at strong inelasticity with moderate roughness. Near perfectly rough spheres (ε_t → −1) every"
-            " level is well behaved."
+            " level 1), near the smooth limit ε_t → +1 and at strong inelasticity with moderate roughness."
+            " That is where the Maxwell-like spin dynamics has a Kesten tail with exponent s ≤ 2 (no finite"
+            " ⟨w⁴⟩; map and DSMC below); the true tail is cut off where a large spin kicks its own velocity,"
+            " so a02 is finite but made of the far tail. Near perfectly rough spheres (ε_t → −1) every level"
+            " is well behaved."
         ),
     ).rows.extend(_breakdown())
+    progress("  sonine: the spin distribution on the smooth side (DSMC, cached) ...")
+    tails = spin_tail.add_sections(rep, progress, full)
+    smooth_route.add_sections(rep, progress, full, tails)
     return rep
