@@ -21,7 +21,9 @@ packaged data file of the interpolated route (roughgas/data/atlas.json).
 """
 
 import argparse
+import ast
 import hashlib
+import json
 import math
 import sys
 import time
@@ -38,9 +40,17 @@ ROOT = Path(__file__).resolve().parent.parent
 EPS_N = (0.5, 0.6, 0.7, 0.8, 0.9, 0.99)
 EPS_T = (-0.95, *(round(-0.9 + 0.1 * i, 2) for i in range(19)), 0.95)
 BLOCKS = {
-    "main": (EPS_N, EPS_T, (0.2, 0.4, 2 / 3)),
+    "main": (EPS_N, EPS_T, (0.2, 0.4)),
+    "main-q0.667": (EPS_N[:-1], EPS_T, (2 / 3,)),
+    "main-q0.667-en0.99": ((0.99,), EPS_T[:-1], (2 / 3,)),
+    "corner": ((0.99,), (0.95,), (2 / 3,)),
     "q-nodes": ((0.5, 0.7, 0.9, 0.99), (-0.9, -0.6, -0.3, 0.0, 0.3, 0.6, 0.9), (0.1, 0.3, 0.5, 1.0)),
 }
+# The slowest corner (slow rate 4e-4): the finite-N bound would ask for N = 1.2e5 over a window of
+# 1e5 collisions per particle (hours).  It runs at the planner's N floor with the planner's window
+# and discard, and its r is corrected by the 1/N coefficient measured at this very point
+# (reports/finite-n.md): the N policy's extrapolation in 1/N.
+CORNER = {"particles": 25_001, "tau": 98_827.0, "discard": 4_148.0}
 SEEDS = 2
 TARGETS = {"cos2_stderr": 1.2e-4, "r_rel_stderr": 2.6e-3}
 OBSERVED = ("cos2", "r", *CUMULANTS)
@@ -59,14 +69,15 @@ def sources():
 def block_scene(name):
     """The scene of one block: its grid, the DSMC with SEEDS seeds, the TARGETS."""
     en, et, q = BLOCKS[name]
+    explicit = name == "corner"
     return scene.parse(
         {
             "title": f"HCS atlas, block {name}",
             "gas": {"eps_n": list(en), "eps_t": list(et), "q": list(q)},
             "initial": {"r0": "steady"},
             "observe": {"steady": list(OBSERVED)},
-            "dsmc": {"seeds": SEEDS},
-            "accuracy": dict(TARGETS),
+            "dsmc": {"seeds": SEEDS, **(CORNER if explicit else {})},
+            "accuracy": {} if explicit else dict(TARGETS),
         },
         f"atlas-{name}.toml",
     )
@@ -142,9 +153,35 @@ def _point(rows, cums, budgets, particles):
     return rec
 
 
+def _measured_finite_n():
+    """{(eps_n, eps_t, q) rounded: (c_r, its error)} of reports/finite-n.json."""
+    path = ROOT / "reports" / "finite-n.json"
+    if not path.is_file():
+        return {}
+    t = json.loads(path.read_text())["tables"]["fits"]
+    rows = [dict(zip(t["columns"], row)) if isinstance(row, list) else row for row in t["rows"]]
+    return {tuple(round(x, 4) for x in ast.literal_eval(r["point"])): (r["c_r"], r["c_r_err"]) for r in rows}
+
+
+def correct_finite_n(rec, measured):
+    """Where the finite-N bound of r exceeds a third of its target, extrapolate r to 1/N -> 0 with
+    the coefficient measured at that point (reports/finite-n.md); the bound becomes its error."""
+    limit = TARGETS["r_rel_stderr"] / 3.0 * rec["r"]
+    key = tuple(round(rec[k], 4) for k in ("eps_n", "eps_t", "q"))
+    if rec["r_finite_n"] <= limit or key not in measured:
+        return rec
+    c, c_err = measured[key]
+    n = rec["particles"]
+    rec["r_uncorrected"], rec["r_correction"] = rec["r"], -rec["r"] * c / n
+    rec["r"] += rec["r_correction"]
+    rec["r_finite_n"] = rec["r"] * c_err / n
+    rec["r_total"] = math.sqrt(rec["r_stderr"] ** 2 + rec["r_bias"] ** 2 + rec["r_finite_n"] ** 2)
+    return rec
+
+
 def collect(results):
     """Atlas records, one per point: values with total errors, seeds, N, discard and window."""
-    out = []
+    out, measured = [], _measured_finite_n()
     for b, res in results.items():
         steady, cums, steps = _table(res, "dsmc_steady"), _table(res, "dsmc_cumulants"), _steps(res)
         by_point = {}
@@ -158,7 +195,7 @@ def collect(results):
             bud = st["budget"]
             rec = {"eps_n": p[0], "eps_t": p[1], "q": p[2], "block": b}
             rec.update(_point(rows, cs, bud, rows[0]["particles"]))
-            out.append(rec)
+            out.append(correct_finite_n(rec, measured))
     return sorted(out, key=lambda r: (r["q"], r["eps_n"], r["eps_t"]))
 
 

@@ -3,8 +3,10 @@ data file of the interpolated route, roughgas/data/atlas.json.
 
 From the records of verification/atlas.py (one per point: the DSMC's values with total errors):
 - the seed consistency: z = (seed 1 - seed 0) / (their errors combined), var(z) over the atlas;
-- a02 marked reliable only where its two seeds agree (``|z| < 3``) and their error bars agree
-  within A02_SPREAD (a heavy tail shows as one seed's rare large event);
+- a02 marked reliable only where the window holds TAIL_TIMES relaxation times of the spin tail
+  (about 1/(0.7 (eta_t/q)^2) collisions, reports/sonine.md: on the smooth side a02 is made of a far
+  tail that relaxes slowly), its two seeds agree (``|z| < 3``) and their error bars agree within
+  A02_SPREAD;
 - every theory route's error: the miss of the correlation ``|theory - DSMC| / |DSMC - 1/3|``
   and the relative miss of r, with one summary line per route (median, 90th percentile, where
   it fails) per q;
@@ -23,14 +25,18 @@ import numpy as np
 
 from roughgas import theory
 from roughgas.atomic import write_text
+from roughgas.parameters import etas
 from roughgas.scenes import budget
 from roughgas.sim import CUMULANTS
 
+from . import atlas_loo
+from .quasi_smooth import tail_time
 from .tables import Report
 
 PAPER = [("linear", "derived"), ("exact", "derived"), ("linear", "paper"), ("exact", "paper")]
 ROUTES = [f"{m}/{s}" for m, s in PAPER] + [f"sonine{k}" for k in (1, 2, 3)]
 A02_SPREAD = 1.5  # the seeds' a02 error bars agree within this factor where a02 is reliable
+TAIL_TIMES = budget.RELIABLE_TIMES  # a reliable a02 error: a window of this many spin-tail times
 MAP_Q = 0.4
 BOX = {"eps_n": (0.5, 0.99), "eps_t": (-0.95, 0.95), "q": (0.1, 1.0)}
 SMALL_CORRELATION = 3.0  # the miss is not defined where |DSMC - 1/3| < this many total errors
@@ -78,9 +84,14 @@ def seed_z(records, key):
 
 
 def a02_reliable(rec):
-    """Whether a point's a02 error is reliable: the seeds agree and so do their error bars."""
+    """Whether a point's a02 error is reliable: the window holds TAIL_TIMES relaxation times of the
+    spin tail (verification/quasi_smooth.py, reports/sonine.md), the seeds agree and so do their
+    error bars."""
     v, e = rec["a02_seeds"], rec["a02_seed_errs"]
     if len(v) < 2 or not all(x is not None and x > 0 for x in e):
+        return False
+    eta_t = float(etas(rec["eps_n"], rec["eps_t"], rec["q"])[1])
+    if rec["window"] < TAIL_TIMES * tail_time(eta_t / rec["q"]):
         return False
     return abs(v[1] - v[0]) < 3 * math.hypot(*e) and max(e) / min(e) < A02_SPREAD
 
@@ -360,7 +371,10 @@ def write(records, reports_dir, wall, sources, figure_stem, data_path):
     """Write reports/atlas.{md,json,csv}, the maps and the packaged data file."""
     rep, routes = report(records, wall, sources, figure_stem)
     route_map(records, routes, figure_stem)
+    data = packaged(records, routes, sources)
+    atlas_loo.add_to(rep, data)
+    atlas_loo.hyper_table(rep, data)
+    write_text(data_path, json.dumps(data, indent=0) + "\n")
     md, js = rep.write(reports_dir)
     write_text(Path(reports_dir) / "atlas.csv", _csv(records))
-    write_text(data_path, json.dumps(packaged(records, routes, sources), indent=0) + "\n")
     return rep, md

@@ -361,7 +361,7 @@ def others_busy(before, wall, share=0.2, after=None):
 def _process_costs():
     before, t0 = cpu_seconds(), time.perf_counter()
     base = baseline_seconds()
-    startup = _fresh("import roughgas.scenes.runner", base="pass") + _timed("pass")
+    startup = _fresh("import roughgas.__main__", base="pass") + _timed("pass")  # what the CLI imports
     try:
         output = _fresh(OUTPUT_CODE)
     except subprocess.CalledProcessError:  # no matplotlib: a run writes no figure
