@@ -20,7 +20,7 @@ from roughgas import dsmc, theory
 from roughgas.atomic import replacing
 from roughgas.scenes import budget
 
-from . import cost_pairs
+from . import cost_pairs, routes_cost
 from . import reference as ref
 from .dsmc_validation import QUANTITIES, steady_run
 from .tables import Report
@@ -322,6 +322,11 @@ def report(progress=print, out_dir=ROOT / "reports", full=False):
         f" {min(r['actual_s'] for r in pr):.2g} s to {max(r['actual_s'] for r in pr):.3g} s (goal: within"
         " 2×)."
     )
+    progress("  accuracy: Fig. 2's sweep at error targets (routes_cost)")
+    for box in (False, True):
+        found = routes_cost.rows(box=box, measure=box)
+        rep.sections.append(routes_cost.table(found, box=box))
+        data[f"routes_cost{'_box' if box else ''}"] = found
     rep.data.update(data)
     figure(data, Path(out_dir) / "accuracy.png")
     return rep

@@ -216,10 +216,16 @@ def main(argv=None):
     t0 = time.perf_counter()
     results = run(args.out, args.workers, args.dask, args.threads, progress=True)
     print(f"atlas: {time.perf_counter() - t0:.0f} s", file=sys.stderr)
+    dsmc = [t for res in results.values() for t in res["timings"] if t["kind"] == "dsmc"]
+    timing = {
+        "wall_s": time.perf_counter() - t0,
+        "step_seconds": sum(t["seconds"] for t in dsmc),
+        "predicted_seconds": sum(t["predicted_seconds"] for t in dsmc),
+    }
     rep, md = atlas_report.write(
         collect(results),
         args.reports,
-        time.perf_counter() - t0,
+        timing,
         sources(),
         ROOT / "figures" / "fig12-route-errors" / "route-errors",
         DATA,

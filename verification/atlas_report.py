@@ -290,7 +290,7 @@ def _provenance(records, wall, sources):
         "seeds": sorted({r["seeds"] for r in records}),
         "particles": [min(n), int(np.median(n)), max(n)],
         "window": [min(w), float(np.median(w)), max(w)],
-        "wall_s": wall,
+        **wall,
     }
 
 
@@ -328,7 +328,10 @@ def report(records, wall, sources, figure_stem):
         f"Provenance: commit {prov['commit'][:12]}, {prov['points']} points, {prov['seeds']} seeds each,"
         f" N per run {prov['particles'][0]}-{prov['particles'][2]} (median {prov['particles'][1]}),"
         f" windows {prov['window'][0]:.3g}-{prov['window'][2]:.3g} collisions per particle (median"
-        f" {prov['window'][1]:.3g}); wall time {wall / 60:.1f} min on this machine. DSMC sources:"
+        f" {prov['window'][1]:.3g}). Time on this machine: the DSMC steps took"
+        f" {wall['step_seconds'] / 60:.0f} min summed over steps as they ran (two workers, one thread each,"
+        f" on a machine loaded by other jobs), against {wall['predicted_seconds'] / 60:.0f} min predicted"
+        f" by its cost model now; this report's run took {wall['wall_s']:.0f} s. DSMC sources:"
         f" {sources['dsmc'][:12]}."
     )
     rep.text(
