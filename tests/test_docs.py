@@ -164,7 +164,8 @@ def test_number_checker():
 API = ["roughgas.theory", "roughgas.parameters", "roughgas.coefficients", "roughgas.sonine",
        "roughgas.statistics", "roughgas.collision", "roughgas.fixed_point", "roughgas.sim.gas",
        "roughgas.sim.histograms", "roughgas.sim.initial", "roughgas.sim.registry", "roughgas.dsmc.driver",
-       "roughgas.scenes.scene", "roughgas.scenes.plan", "roughgas.scenes.runner", "roughgas.atlas"]  # fmt: skip
+       "roughgas.scenes.scene", "roughgas.scenes.plan", "roughgas.scenes.runner",
+       "roughgas.atlas"]  # fmt: skip
 
 
 @pytest.mark.parametrize("name", API)
