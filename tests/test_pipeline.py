@@ -198,6 +198,7 @@ def test_planning_happens_once_in_the_runner(monkeypatch, tmp_path):
         threads=None,
         out=str(tmp_path),
         fresh=False,
+        format=("png",),
     )
     assert cli.run(args) == 0 and len(calls) == 1
 

@@ -28,7 +28,7 @@ from ..progress import bar as progress_bar
 from ..sim import SimStep
 from ..sim.threads import set_threads
 from . import cost as cost_mod
-from . import figures, routing
+from . import figures, histstats, routing
 from . import plan as plan_mod
 from .execute import execute
 from .executors import SerialExecutor
@@ -246,8 +246,10 @@ def run(
     Returns
     -------
     dict
-        ``scene``, ``note``, ``plan`` (as in results.json) and ``tables`` ({name: {"columns",
-        "rows"}}), with ``timings`` (per step), ``wall_s`` and ``figures`` (the PNG paths).
+        ``scene``, ``note``, ``plan`` (as in results.json), ``tables`` ({name: {"columns",
+        "rows"}}), ``statistics`` for a scene with histograms (chi^2 against flat and the eq. (8)
+        ansatz per speed class, roughgas.scenes.histstats.stats), with ``timings`` (per step),
+        ``wall_s`` and ``figures`` (the paths written).
 
     Raises
     ------
@@ -326,6 +328,8 @@ def _write(scene, plan, out, tables, timings, t0, notes, formats=("png",)):
         "plan": pub,
         "tables": {k: v.as_dict() for k, v in tables.items()},
     }
+    if "histograms" in tables:  # chi^2 against flat and the eq. (8) ansatz per speed class
+        results["statistics"] = {"histograms": histstats.stats(results)}
     write_text(out / "results.json", json.dumps(_deterministic(results), indent=1) + "\n")
     for name, table in tables.items():
         write_text(out / f"{name}.csv", _csv_text(table))
