@@ -125,7 +125,7 @@ def test_tau_counts_collisions():
 
 
 def test_histogram_classes():
-    res = dsmc.simulate(0.9, 0.9, 0.4, particles=60_000, tau=8, discard=2, seed=5, histogram=True)
+    res = dsmc.simulate(0.9, 0.9, 0.4, particles=60_013, tau=8, discard=2, seed=5, histogram=True)  # prime
     h = res.histograms
     n = h["snapshots"]
     assert n == 7  # one snapshot per collision per particle over [2, 8]
@@ -133,8 +133,8 @@ def test_histogram_classes():
     for k in ("all", "fast", "slow"):
         assert float(h[k] @ width) == pytest.approx(1.0, rel=1e-12)  # a density
         assert np.all(h[f"{k}_err"] > 0)
-    assert h["all_count"] > 0.99 * 60_000 * n
-    assert 0 < h["fast_count"] < 60_000 * n / 3 and 0 < h["slow_count"] < 60_000 * n / 3
+    assert h["all_count"] > 0.99 * 60_013 * n
+    assert 0 < h["fast_count"] < 60_013 * n / 3 and 0 < h["slow_count"] < 60_013 * n / 3
     # the errors shrink as 1/sqrt(class size): fast and slow are about a ninth of all
     assert 2.0 < np.median(h["fast_err"] / h["all_err"]) < 4.5
 
