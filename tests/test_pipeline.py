@@ -212,11 +212,44 @@ def test_the_cost_model_rescales_when_the_machine_changed(fixed_cost):
         engines={k: replace(v, baseline=0.02) for k, v in fixed_cost.engines.items()},
     )
     data = {"gas": {"eps_n": 0.9, "eps_t": 0.5, "q": 0.4}, "observe": {"steady": ["r"]}, "dsmc": {}}
-    (same,) = plan.make(scene.parse(data), cost=cost._with_notes(replace(cal, now=0.021))).simulations()
-    slow_model = cost._with_notes(replace(cal, now=0.03))
+    steady = cost._with_notes(replace(cal, now=0.021, now_threaded=0.021))
+    (same,) = plan.make(scene.parse(data), cost=steady).simulations()
+    slow_model = cost._with_notes(replace(cal, now=0.03, now_threaded=0.03))
     (slow,) = plan.make(scene.parse(data), cost=slow_model).simulations()
     assert slow.predicted_seconds == pytest.approx(1.5 * same.predicted_seconds)
-    assert any("1.50x" in n for n in slow_model.notes) and not cost._with_notes(replace(cal, now=0.021)).notes
+    assert any("1.50x" in n for n in slow_model.notes) and not steady.notes
+
+
+def test_threaded_steps_follow_the_threaded_baseline(fixed_cost):
+    """Another process on a core slows the DSMC's parallel kernels but not a serial workload:
+    a threaded baseline 2x slower scales the DSMC's steps (not its kernel load, the process or
+    the serial MD) by 2, and the note names the threaded baseline."""
+    cal = replace(
+        fixed_cost,
+        baseline=0.02,
+        engines={k: replace(v, baseline=0.02) for k, v in fixed_cost.engines.items()},
+    )
+    steady = cost._with_notes(replace(cal, now=0.02, now_threaded=0.02))
+    busy = cost._with_notes(replace(cal, now=0.02, now_threaded=0.04))
+    data = {"gas": {"eps_n": 0.9, "eps_t": 0.5, "q": 0.4}, "observe": {"steady": ["r"]}, "dsmc": {}, "md": {}}
+    a = {s.engine: s for s in plan.make(scene.parse(data), cost=steady).simulations()}
+    b = {s.engine: s for s in plan.make(scene.parse(data), cost=busy).simulations()}
+    assert b["md"].predicted_seconds == pytest.approx(a["md"].predicted_seconds)
+    k = a["dsmc"].kernel_seconds
+    assert k > 0 and b["dsmc"].kernel_seconds == pytest.approx(k)
+    assert b["dsmc"].predicted_seconds - k == pytest.approx(2 * (a["dsmc"].predicted_seconds - k))
+    assert busy.process_seconds() == pytest.approx(steady.process_seconds())
+    assert [n for n in busy.notes if "threaded baseline 2.00x" in n and "dsmc" in n]
+    assert not any("md costs" in n for n in busy.notes) and not steady.notes
+
+
+def test_the_threaded_baseline_restores_the_threads():
+    """threaded_seconds runs on the threads asked for and leaves the process's setting as it was."""
+    from roughgas.scenes.baseline import threaded_seconds
+    from roughgas.sim.threads import get_threads
+
+    before = get_threads()
+    assert threaded_seconds(threads=1, repeats=1) > 0 and get_threads() == before
 
 
 def test_the_planner_can_choose_a_theory_route_per_point(tmp_path):

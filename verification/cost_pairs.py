@@ -5,6 +5,8 @@ with the cost model cached on this machine, then run in its own `python -m rough
 process.  The process's wall time is compared with the plan's prediction (start-up, kernel
 load, steps and figure writing), and each simulation step's measured seconds with its own
 prediction.  The pairs span N = 2e4 runs of a few seconds to runs of about a minute, and MD steps.
+Three of them run again while another process keeps one core busy: the cost model, loaded then,
+must see it in its baselines (roughgas.scenes.baseline) and rescale.
 """
 
 import json
@@ -40,6 +42,10 @@ MD_PAIRS = [
     ((0.7, 0.5, 0.4), 8000, 0.05, 60.0),
     ((0.9, 0.0, 0.4), 8000, 0.0146, 150.0),
 ]
+# the pairs run again with BUSY other processes, each a busy loop on one core: the cost model
+# must see them in its baselines and rescale
+BUSY_PAIRS = (0, 4, 8)  # indices into DSMC_PAIRS + MD_PAIRS
+BUSY = 1
 
 
 COLUMNS = [
@@ -122,20 +128,37 @@ def _run(data, path, out, model):
     }
 
 
-def pairs(progress, model):
+def _cases(model):
+    cases = [_dsmc_scene(p, q, _target_for(p, q, s, model)) for p, q, s in DSMC_PAIRS]
+    return cases + [_md_scene(*c) for c in MD_PAIRS]
+
+
+def pairs(progress, model, cases, tag=""):
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
         tmp = Path(tmp)
-        cases = [_dsmc_scene(p, q, _target_for(p, q, s, model)) for p, q, s in DSMC_PAIRS]
-        cases += [_md_scene(*c) for c in MD_PAIRS]
         for i, data in enumerate(cases):
             rows.append(_run(data, tmp / f"pair{i}.toml", tmp / f"out{i}", model))
             r = rows[-1]
             progress(
-                f"  cost pair {i}: {r['scene']}: predicted {r['predicted_s']:.3g} s,"
+                f"  cost pair {i}{tag}: {r['scene']}: predicted {r['predicted_s']:.3g} s,"
                 f" took {r['actual_s']:.3g} s"
             )
     return rows
+
+
+def busy_pairs(progress, cases):
+    """The BUSY_PAIRS run while BUSY busy loops hold cores, planned with a model loaded then."""
+    hogs = [subprocess.Popen([sys.executable, "-c", "while True: pass"]) for _ in range(BUSY)]
+    try:
+        time.sleep(0.5)
+        model = cost.load()
+        rows = pairs(progress, model, [cases[i] for i in BUSY_PAIRS], tag=" (busy)")
+    finally:
+        for h in hogs:
+            h.kill()
+            h.wait()
+    return model, rows
 
 
 def calibrated():
@@ -151,7 +174,9 @@ def calibrated():
 
 def report(progress=print):
     model = cost.load()
-    rows = pairs(progress, model)
+    cases = _cases(model)
+    rows = pairs(progress, model, cases)
+    busy_model, busy = busy_pairs(progress, cases)
     ratios = [r["ratio"] for r in rows]
     med = statistics.median(ratios)
     rep = Report(
@@ -167,10 +192,26 @@ def report(progress=print):
     t = rep.table("pairs", "Scene runs (each its own process)", COLUMNS)
     for r in rows:
         t.add(**r)
+    t = rep.table(
+        "busy",
+        f"The same scenes with {BUSY} other process{'es' if BUSY > 1 else ''} busy on a core",
+        COLUMNS,
+        note="Each planned with the cost model loaded while the busy loop ran, which measured"
+        f" its baselines anew. Its notes: {'; '.join(busy_model.notes) or 'none'}.",
+    )
+    for r in busy:
+        t.add(**r)
+    rep.data["busy_cost_model_notes"] = list(busy_model.notes)
     rep.check("median measured/predicted within 1.3x", 1 / 1.3 <= med <= 1.3, f"median {med:.2f}")
     rep.check(
         "every pair within 2x",
         all(0.5 <= x <= 2.0 for x in ratios),
         f"range {min(ratios):.2f}-{max(ratios):.2f} over {len(rows)} pairs",
+    )
+    br = [r["ratio"] for r in busy]
+    rep.check(
+        f"with {BUSY} busy process, every pair within 2x",
+        all(0.5 <= x <= 2.0 for x in br),
+        f"range {min(br):.2f}-{max(br):.2f} over {len(busy)} pairs",
     )
     return rep

@@ -128,6 +128,7 @@ class DSMCEngine(Engine):
     targets = True
     min_particles = MIN_PARTICLES
     quick_particles = 100_000
+    threaded = True
     tables = {
         "dsmc_steady": (*POINT, "seed", *STEADY_MEANS),
         "dsmc_cumulants": (*POINT, "seed", *CUMULANT_COLUMNS),

@@ -10,9 +10,12 @@ Each simulator measures its own constants (Engine.calibrate, a few seconds); the
 the process costs are timed in fresh processes.  Calibrations are cached per machine, numba
 threads, library versions and simulator source, in $ROUGHGAS_CACHE or ~/.cache/roughgas; one
 taken while other processes loaded the machine is used but not cached.  These machines change
-speed between sessions, so every calibration stores a short BASELINE workload's time: at every
-load the baseline runs again (about 0.1 s) and, where the machine now runs it more than
-RESCALE_ABOVE slower or faster, every prediction is scaled by the ratio and the model says so.
+speed between sessions and with other processes, so every calibration stores a short baseline
+workload's time (roughgas.scenes.baseline: a serial one for the process costs and serial
+engines, a threaded one for engines whose kernels run on numba's threads, `Engine.threaded`):
+at every load the baselines run again (about 0.1 s) and, where the machine now runs one more
+than RESCALE_ABOVE slower or faster, the predictions it covers are scaled by the ratio and the
+model says so.
 
 ``RESCALE_ABOVE``
     The relative change of the baseline that rescales the predictions, 0.2.
@@ -24,7 +27,6 @@ RESCALE_ABOVE slower or faster, every prediction is scaled by the ratio and the 
 
 import hashlib
 import json
-import math
 import os
 import platform
 import subprocess
@@ -38,12 +40,12 @@ import numpy as np
 from ..atomic import write_text
 from ..sim import registry
 from ..sim.threads import get_threads
+from .baseline import serial_seconds, threaded_seconds
 
 __all__ = [
     "load",
     "CostModel",
     "EngineCost",
-    "baseline_seconds",
     "machine_key",
     "cache_dir",
     "cpu_seconds",
@@ -54,7 +56,7 @@ __all__ = [
 ]
 
 RESCALE_ABOVE = 0.2  # relative change of the baseline that rescales the predictions
-CACHE_VERSION = 3
+CACHE_VERSION = 4  # 4: engines whose kernels are threaded store the threaded baseline
 
 
 @dataclass(frozen=True)
@@ -70,7 +72,8 @@ class EngineCost:
     kernel : float
         The one-off load of its kernels in a fresh process, in seconds.
     baseline : float
-        The baseline's seconds when these were measured (`baseline_seconds`).
+        The baseline's seconds when these were measured: the threaded one for a threaded
+        engine, else the serial one (roughgas.scenes.baseline).
     busy : bool, default False
         Whether other processes loaded the machine during the calibration (then it is used
         but not cached).
@@ -97,11 +100,13 @@ class CostModel:
     output : float
         Seconds of writing the figures of a run.
     baseline : float
-        The baseline's seconds when the process costs were measured.
+        The serial baseline's seconds when the process costs were measured.
     engines : dict, default {}
         Engine name -> EngineCost.
     now : float or None, default None
-        The baseline's seconds at load (None: not measured, no rescaling).
+        The serial baseline's seconds at load (None: not measured, no rescaling).
+    now_threaded : float or None, default None
+        The threaded baseline's seconds at load, on the steps' threads (None: not measured).
     busy : bool, default False
         Whether a calibration was taken while the machine was busy.
     notes : tuple of str, default ()
@@ -112,26 +117,30 @@ class CostModel:
     output: float  # writing the figures of a run
     baseline: float  # the baseline's seconds when the process costs were measured
     engines: dict = field(default_factory=dict)  # name -> EngineCost
-    now: float | None = None  # the baseline's seconds at load (None: not measured)
+    now: float | None = None  # the serial baseline's seconds at load (None: not measured)
+    now_threaded: float | None = None  # the threaded baseline's seconds at load
     busy: bool = False
     notes: tuple = ()
 
-    def scale(self, baseline):
+    def scale(self, baseline, threaded=False):
         """Return the factor that rescales a calibration to this machine's speed now.
 
         Parameters
         ----------
         baseline : float
             The baseline's seconds when the calibration was taken.
+        threaded : bool, default False
+            Whether `baseline` is the threaded workload's (else the serial one's).
 
         Returns
         -------
         float
             The ratio now / baseline; 1.0 within RESCALE_ABOVE, or without a baseline.
         """
-        if self.now is None or not baseline:
+        now = self.now_threaded if threaded else self.now
+        if now is None or not baseline:
             return 1.0
-        ratio = self.now / baseline
+        ratio = now / baseline
         return ratio if abs(ratio - 1.0) > RESCALE_ABOVE else 1.0
 
     def step_seconds(self, step, first=False):
@@ -149,9 +158,9 @@ class CostModel:
         float
             The rescaled Engine.seconds, plus the kernel load if first.
         """
-        ec = self.engines[step.engine]
-        own = registry.get(step.engine).seconds(ec.params, step) + (ec.kernel if first else 0.0)
-        return self.scale(ec.baseline) * own
+        ec, eng = self.engines[step.engine], registry.get(step.engine)
+        own = self.scale(ec.baseline, eng.threaded) * eng.seconds(ec.params, step)
+        return own + (self.kernel_seconds(step.engine) if first else 0.0)
 
     def kernel_seconds(self, name):
         """Predict the one-off kernel load of an engine in a fresh process.
@@ -164,10 +173,9 @@ class CostModel:
         Returns
         -------
         float
-            Rescaled seconds.
+            Seconds, rescaled as the process costs (loading is serial work).
         """
-        ec = self.engines[name]
-        return self.scale(ec.baseline) * ec.kernel
+        return self.scale(self.baseline) * self.engines[name].kernel
 
     def process_seconds(self, figures=True):
         """Predict the seconds of a run's process beyond its steps.
@@ -183,35 +191,6 @@ class CostModel:
             Rescaled start-up plus (with figures) output seconds.
         """
         return self.scale(self.baseline) * (self.startup + (self.output if figures else 0.0))
-
-
-def baseline_seconds(repeats=5):
-    """Time the baseline workload: the machine's speed now.
-
-    A fixed workload of about 20 ms: numpy draws, a gather, a reduction and a sort, as a
-    simulation's sweep does, and a plain Python loop.
-
-    Parameters
-    ----------
-    repeats : int, default 5
-        Runs, >= 1; the fastest counts.
-
-    Returns
-    -------
-    float
-        Seconds of the fastest run.
-    """
-    best = math.inf
-    for _ in range(repeats):
-        rng = np.random.default_rng(0)
-        t0 = time.perf_counter()
-        x = rng.normal(size=(100_000, 3))[rng.permutation(100_000)]
-        np.sort(np.einsum("ij,ij->i", x, x))
-        acc = 0.0
-        for i in range(20_000):
-            acc += i * 0.5
-        best = min(best, time.perf_counter() - t0)
-    return best
 
 
 def cache_dir():
@@ -360,7 +339,7 @@ def others_busy(before, wall, share=0.2, after=None):
 
 def _process_costs():
     before, t0 = cpu_seconds(), time.perf_counter()
-    base = baseline_seconds()
+    base = serial_seconds()
     startup = _fresh("import roughgas.__main__", base="pass") + _timed("pass")  # what the CLI imports
     try:
         output = _fresh(OUTPUT_CODE)
@@ -373,7 +352,7 @@ def _process_costs():
 def _engine_costs(name, threads):
     eng = registry.get(name)
     before, t0 = cpu_seconds(), time.perf_counter()
-    base = baseline_seconds()
+    base = threaded_seconds(threads) if eng.threaded else serial_seconds()
     params = eng.calibrate(threads=threads)
     mod = type(eng).__module__
     kernel = _fresh(f"import {mod} as m; m.ENGINE.warm()", base=f"import {mod}")
@@ -467,7 +446,8 @@ def load(engines=None, threads=None, calibrate=True, notify=True, store_busy=Fal
         proc["output"],
         proc["baseline"],
         parts,
-        now=baseline_seconds(),
+        now=serial_seconds(),
+        now_threaded=threaded_seconds(threads) if any(registry.get(n).threaded for n in names) else None,
         busy=proc["busy"] or any(p.busy for p in parts.values()),
     )
     return _with_notes(model)
@@ -475,12 +455,15 @@ def load(engines=None, threads=None, calibrate=True, notify=True, store_busy=Fal
 
 def _with_notes(model):
     notes = []
-    for what, base in (("process", model.baseline), *((n, e.baseline) for n, e in model.engines.items())):
-        s = model.scale(base)
+    parts = [("process", model.baseline, False)]
+    parts += [(n, e.baseline, registry.get(n).threaded) for n, e in model.engines.items()]
+    for what, base, threaded in parts:
+        s = model.scale(base, threaded)
         if s != 1.0:
+            kind = "threaded" if threaded else "serial"
             notes.append(
-                f"this machine runs the baseline {s:.2f}x as long as when the {what} costs were"
-                " calibrated: their predictions are rescaled"
+                f"this machine runs the {kind} baseline {s:.2f}x as long as when the {what} costs"
+                " were calibrated: their predictions are rescaled"
             )
     if model.busy:
         notes.append("a calibration was taken while the machine was busy: times may be off")

@@ -335,6 +335,9 @@ class Engine:
         The least N a target may choose.
     quick_particles : int
         The N of the quick preset.
+    threaded : bool
+        Whether its kernels run on numba's threads: the cost model then follows the machine
+        with the threaded baseline (roughgas.scenes.baseline), else with the serial one.
     tables : dict
         Table name -> its columns, for every table `execute` returns.
     """
@@ -350,6 +353,7 @@ class Engine:
     targets: bool = False  # accuracy targets may choose its N and window
     min_particles: int = 2  # the least N a target may choose
     quick_particles: int = 100_000
+    threaded: bool = False  # kernels on numba's threads: the cost model's threaded baseline
     tables: dict = {}  # table name -> columns
 
     def implied(self, observe):
