@@ -94,6 +94,11 @@ def test_a_cos2_error_target_plans_a_mix_of_routes(fake_atlas, fixed_cost):
         assert dict(pk.predicted_error)["cos2"] <= 1e-2 and pk.predicted_seconds > 0
     steady = {s.method: s.points for s in pl.steps if s.kind == "theory"}
     assert steady == {"linear": (THEORY_POINT,), "sonine2": (SONINE_POINT,)}
+    # a run plans again: the route choice, measured while planning, is in the prediction
+    assert pl.planning_seconds > 0 and pl.public()["planning_seconds"] == pl.planning_seconds
+    steps = sum(s.predicted_seconds for s in pl.steps)
+    assert pl.predicted_seconds == pytest.approx(pl.startup_seconds + pl.planning_seconds + steps)
+    assert plan.schedule(pl)["total"] >= pl.planning_seconds + steps
 
 
 @pytest.mark.parametrize(

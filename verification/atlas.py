@@ -18,6 +18,10 @@ packaged data file of the interpolated route (roughgas/data/atlas.json).
 ``TARGETS``
     The accuracy keys of the scenes: ``cos2_stderr`` 1.2e-4 and ``r_rel_stderr`` 2.6e-3, so
     that the total errors stay within 1.5e-4 and 0.3 %.
+``REFINED``, ``REFINE``
+    The 28 points that missed a total-error goal in the first build; each is a block of its own
+    at REFINE (0.65; 0.5 at the one point the first refinement left at 0.308 % in r) x TARGETS
+    whose record replaces the first.
 """
 
 import argparse
@@ -53,6 +57,22 @@ BLOCKS = {
 CORNER = {"particles": 25_001, "tau": 98_827.0, "discard": 4_148.0}
 SEEDS = 2
 TARGETS = {"cos2_stderr": 1.2e-4, "r_rel_stderr": 2.6e-3}
+# The points whose total error missed 1.5e-4 (cos2) or 0.3 % (r) in the first build (2026-12-17:
+# 28 of 490; a measured error scatters by 10-20 % about the planner's prediction).  Each runs
+# again as its own block at REFINE x TARGETS, with new runs of both seeds, and its record
+# replaces the first one (`collect`).
+REFINED = (
+    (0.5, 0.6, 0.1), (0.7, -0.9, 0.1), (0.7, 0.6, 0.1), (0.9, 0.9, 0.1), (0.99, -0.9, 0.1),
+    (0.99, 0.6, 0.1), (0.5, -0.95, 0.2), (0.5, 0.3, 0.2), (0.5, 0.7, 0.2), (0.6, 0.9, 0.2),
+    (0.6, 0.95, 0.2), (0.7, -0.95, 0.2), (0.7, 0.7, 0.2), (0.7, 0.9, 0.2), (0.8, 0.7, 0.2),
+    (0.99, -0.95, 0.2), (0.99, -0.8, 0.2), (0.99, 0.6, 0.2), (0.9, 0.3, 0.3), (0.5, 0.9, 0.4),
+    (0.6, 0.9, 0.4), (0.7, -0.7, 0.4), (0.8, -0.95, 0.4), (0.99, -0.6, 0.4), (0.5, -0.95, 2 / 3),
+    (0.6, -0.95, 2 / 3), (0.8, -0.8, 2 / 3), (0.99, 0.1, 2 / 3),
+)  # fmt: skip
+REFINE = 0.65
+REFINE_MORE = {(0.7, 0.6, 0.1): 0.5}  # at 0.65 its r stayed at 0.308 %
+for _p in REFINED:
+    BLOCKS[f"refined-en{_p[0]}-et{_p[1]}-q{_p[2]:.3g}"] = tuple((x,) for x in _p)
 OBSERVED = ("cos2", "r", *CUMULANTS)
 DEFAULT_OUT = ROOT / ".cache" / "atlas"
 DATA = ROOT / "roughgas" / "data" / "atlas.json"
@@ -70,6 +90,7 @@ def block_scene(name):
     """The scene of one block: its grid, the DSMC with SEEDS seeds, the TARGETS."""
     en, et, q = BLOCKS[name]
     explicit = name == "corner"
+    scale = REFINE_MORE.get((en[0], et[0], q[0]), REFINE) if name.startswith("refined-") else 1.0
     return scene.parse(
         {
             "title": f"HCS atlas, block {name}",
@@ -77,7 +98,7 @@ def block_scene(name):
             "initial": {"r0": "steady"},
             "observe": {"steady": list(OBSERVED)},
             "dsmc": {"seeds": SEEDS, **(CORNER if explicit else {})},
-            "accuracy": {} if explicit else dict(TARGETS),
+            "accuracy": {} if explicit else {k: scale * v for k, v in TARGETS.items()},
         },
         f"atlas-{name}.toml",
     )
@@ -196,6 +217,10 @@ def collect(results):
             rec = {"eps_n": p[0], "eps_t": p[1], "q": p[2], "block": b}
             rec.update(_point(rows, cs, bud, rows[0]["particles"]))
             out.append(correct_finite_n(rec, measured))
+    refined = {(r["eps_n"], r["eps_t"], r["q"]) for r in out if r["block"].startswith("refined-")}
+    out = [
+        r for r in out if r["block"].startswith("refined-") or (r["eps_n"], r["eps_t"], r["q"]) not in refined
+    ]
     return sorted(out, key=lambda r: (r["q"], r["eps_n"], r["eps_t"]))
 
 
@@ -237,4 +262,17 @@ def main(argv=None):
     return 0 if rep.passed else 1
 
 
-__all__ = ["BLOCKS", "DATA", "SEEDS", "TARGETS", "block_scene", "collect", "plans", "run", "main", "sources"]
+__all__ = [
+    "BLOCKS",
+    "DATA",
+    "REFINE",
+    "REFINED",
+    "SEEDS",
+    "TARGETS",
+    "block_scene",
+    "collect",
+    "plans",
+    "run",
+    "main",
+    "sources",
+]

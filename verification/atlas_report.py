@@ -187,6 +187,17 @@ def _csv(records):
     return buf.getvalue()
 
 
+SEED_NOTE = (
+    "The errors are the seeds' statistical errors (statistics.mean_error), not the total ones: the"
+    " seeds share N, the window and so the biases.  var(z) < 1 means the bars are conservative, by"
+    " 1/sqrt(var(z)), about 10 % for cos2, r, a20 and a11: mean_error takes the larger of two"
+    " estimates of the correlation time (Sokal's windowed sum and the AR(1) form), which is biased"
+    " high where the two scatter; for cw2, whose series decorrelates within a few samples and where"
+    " both agree, var(z) is 0.98.  A sharper estimator needs the atlas run again: its stored steps"
+    " keep each run's error, not its series."
+)
+
+
 def _var_z(z):
     """var(z) and its standard error (normal z: sqrt(2 / (n - 1)) var)."""
     v = float(np.var(z, ddof=1))
@@ -334,6 +345,13 @@ def report(records, wall, sources, figure_stem):
         f" by its cost model now; this report's run took {wall['wall_s']:.0f} s. DSMC sources:"
         f" {sources['dsmc'][:12]}."
     )
+    refined = sum(r["block"].startswith("refined-") for r in records)
+    if refined:
+        rep.text(
+            f"{refined} points missed a total-error goal in the first build (a measured error scatters"
+            " by 10-20 % about the planner's prediction): each ran again, both seeds anew, at REFINE x"
+            " the targets (verification/atlas.py REFINED), and its record replaced the first."
+        )
     rep.text(
         "Total errors: the seeds' inverse-variance mean's standard error, the planner's transient-bias"
         " bound and the finite-N bound (roughgas/scenes/budget.py) in quadrature. Finite-N policy:"
@@ -351,6 +369,7 @@ def report(records, wall, sources, figure_stem):
             ("var_z_err", "±", ".3f"),
             ("beyond3", "|z| > 3", "d"),
         ],
+        note=SEED_NOTE,
     )
     for k, z in zs.items():
         v, e = _var_z(z)

@@ -124,7 +124,9 @@ def _print_routes(routes):
 def _print_plan(pl, sched):
     print(
         f"{pl['scene']}: {len(pl['steps'])} steps, predicted {pl['predicted_seconds']:.1f} s of work"
-        f" (of which {pl['startup_seconds']:.2f} s for the process)"
+        f" (of which {pl['startup_seconds']:.2f} s for the process"
+        + (f", {pl['planning_seconds']:.2f} s for the route choice" if pl.get("planning_seconds") else "")
+        + ")"
     )
     if sched["workers"] > 1 or sched["steps_done"]:
         print(

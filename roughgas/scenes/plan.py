@@ -13,6 +13,7 @@ given; presets such as quick() transform a plan.
 """
 
 import math
+import time
 from dataclasses import replace
 
 import numpy as np
@@ -305,6 +306,7 @@ def make(scene, cost=None):
 
 def _routed(scene, cost):
     """The plan of a routed scene: each theory route on its points, the DSMC at the target on the rest."""
+    t0 = time.perf_counter()
     try:
         chosen = routing.choose(scene)
     except FileNotFoundError as exc:  # the atlas's data file
@@ -318,7 +320,8 @@ def _routed(scene, cost):
         sims = _sim_steps(sim_scene, sec, cost, warnings, chosen.simulated)
         notes, startup = cost.notes, cost.process_seconds()
     picks = routing.priced(chosen.picks, sims)
-    return Plan(scene.title, tuple(steps + sims), startup, tuple(warnings), tuple(notes), picks)
+    planning = time.perf_counter() - t0
+    return Plan(scene.title, tuple(steps + sims), startup, tuple(warnings), tuple(notes), picks, planning)
 
 
 def _limited(scene, plan):
@@ -381,7 +384,7 @@ def schedule(plan, workers=1, done=frozenset()):
 
     Greedy list scheduling of the simulation steps (longest first) over the workers, each
     worker loading the kernels of the engines it runs, plus the process start-up (once more
-    for a pool) and the theory steps.
+    for a pool), a routed scene's route choice and the theory steps.
 
     Parameters
     ----------
@@ -409,7 +412,7 @@ def schedule(plan, workers=1, done=frozenset()):
     loads = [load] * max(1, workers)
     for t in runs:
         loads[loads.index(min(loads))] += t
-    startup = plan.startup_seconds
+    startup = plan.startup_seconds + plan.planning_seconds  # a run plans again
     return {
         "workers": workers,
         "total": startup + theory_s + load + sum(runs),

@@ -196,6 +196,9 @@ class Plan:
         For a scene with an error target (accuracy.cos2_error, r_error): one
         roughgas.scenes.routing.PointRoute per point, the source the planner picked there
         with its error and cost; () otherwise.
+    planning_seconds : float, default 0.0
+        The route choice of a routed scene, measured while planning (a run plans again, and
+        it can take longer than the routes it picks); 0 otherwise.
     """
 
     scene: str
@@ -204,6 +207,7 @@ class Plan:
     warnings: tuple = ()
     notes: tuple = ()  # what the cost model said (rescaled to this machine's speed, ...)
     routes: tuple = ()  # routing.PointRoute per point of a scene with an error target
+    planning_seconds: float = 0.0  # a routed scene's route choice, measured while planning
 
     def simulations(self):
         """Return the simulation steps of the plan.
@@ -217,8 +221,8 @@ class Plan:
 
     @property
     def predicted_seconds(self):
-        """Predicted seconds of the whole plan in one process: start-up plus every step."""
-        return self.startup_seconds + sum(s.predicted_seconds for s in self.steps)
+        """Predicted seconds of the whole plan in one process: start-up, the route choice, every step."""
+        return self.startup_seconds + self.planning_seconds + sum(s.predicted_seconds for s in self.steps)
 
     def public(self):
         """Return the plan as ``python -m roughgas plan --json`` prints it.
@@ -226,7 +230,8 @@ class Plan:
         Returns
         -------
         dict
-            ``scene``, ``predicted_seconds``, ``startup_seconds``, ``steps`` (kind, what,
+            ``scene``, ``predicted_seconds``, ``startup_seconds``, ``planning_seconds``,
+            ``steps`` (kind, what,
             predicted seconds, and the simulation steps' `roughgas.sim.SimStep.public` or the
             theory steps' number of points), ``warnings``, ``notes`` and, for a routed scene,
             ``routes`` (per point its route, model error and predicted seconds,
@@ -244,6 +249,7 @@ class Plan:
             "scene": self.scene,
             "predicted_seconds": self.predicted_seconds,
             "startup_seconds": self.startup_seconds,
+            "planning_seconds": self.planning_seconds,
             "steps": steps,
             "warnings": list(self.warnings),
             "notes": list(self.notes),
