@@ -165,8 +165,9 @@ def rows(targets=TARGETS, model=None, measure_below=MEASURE_BELOW, measure=True,
         Per target: ``target``, ``routes`` ({route: points}), ``points``, ``outside`` (points outside the
         atlas's box) and ``outside_seconds`` (their predicted DSMC seconds),
         ``planning_seconds`` (measured: routing and pricing), ``predicted_seconds`` (the run,
-        one process, with its start-up and its route choice, which the plan measured), ``measured_seconds`` (the run's wall time, None where
-        not run) and ``note`` (why not run).
+        one process, with its start-up and its route choice, which the plan measured),
+        ``measured_seconds`` (the run's wall time, None where not run) and ``note`` (why not
+        run).
     """
     model = model or cost.load(engines=["dsmc"])
     packaged = atlas.DATA
@@ -219,8 +220,8 @@ def table(found, box=False):
             " else the DSMC at the target (standard-error target / 1.2); points outside the atlas's box"
             " (eps_t < -0.95 or > 0.95) are simulated.  Seconds: one process, this machine's cost model;"
             " predicted includes the route choice, which the plan measures while planning (a run plans"
-            " again); measured: the wall time of `python -m roughgas run` (its planning included), run where the"
-            f" prediction is below {MEASURE_BELOW:g} s."
+            " again); measured: the wall time of `python -m roughgas run` (its planning included), run"
+            f" where the prediction is below {MEASURE_BELOW:g} s."
         ),
     )
     for r in found:

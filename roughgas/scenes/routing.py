@@ -11,7 +11,12 @@ The rule.  A route meets a target where::
 
     model error + COVERAGE x its uncertainty <= target        (COVERAGE = 2)
 
-so the error bound the plan shows is the model error plus two of its uncertainties.  A Sonine
+so the error bound the plan shows is the model error plus two of its uncertainties.  Errors of
+the answer mean what they mean for a simulation: a standard deviation.  A deterministic route
+misses by a bias, known only to within the uncertainty of the atlas, hence the two
+uncertainties; the atlas route and the DSMC are unbiased estimates whose error is their
+standard deviation (the atlas's model error is its predicted error, with no uncertainty of its
+own), so they meet a target where that is within it.  A Sonine
 level without a physical root has an infinite model error and never meets a target.  Where no
 route meets every target, and outside the atlas's box (where no model error is known; the plan
 warns), the point is simulated: the DSMC at the target, i.e. with the standard-error targets
