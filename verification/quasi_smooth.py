@@ -101,7 +101,9 @@ def tail_model(eps_n, eps_t, q_, r_, cos2, kmax=1e4):
     p = np.exp(ln_p)
     m1 = xs[0] + np.trapezoid(p, xs)
     m2 = np.trapezoid(2 * xs * p, xs)
-    return xs, p, sl, 0.6 * m2 / m1**2 - 1, m1
+    # <x^2>/<x>^2 over the Maxwellian's on the same grid (5/3 exactly): a02 = 0 where p is Maxwellian
+    m1m, m2m = xs[0] + np.trapezoid(pm, xs), np.trapezoid(2 * xs * pm, xs)
+    return xs, p, sl, (m2 / m1**2) / (m2m / m1m**2) - 1, m1
 
 
 def tail_a02(eps_n, eps_t, q_, r_, cos2):

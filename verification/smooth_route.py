@@ -25,12 +25,11 @@ from functools import cache
 from pathlib import Path
 
 import numpy as np
-import sympy as sp
 from scipy.optimize import root
 
 import derivation.sonine_moments
+import generated
 from derivation import sonine as so
-from derivation.model import eta_n, eta_t, q, r
 from roughgas import sonine as runtime
 from roughgas import theory
 from roughgas.parameters import etas
@@ -45,11 +44,15 @@ NAMES = ("a20", "a02", "a11", "a00", "b10", "b01")
 
 @cache
 def _residual(pinned):
-    ev = so.evolution(3)
+    """(free coefficients, f): f(eta_n, eta_t, q, r, *NAMES) = [dln r, d(free)] of level 3, from the
+    emitted generated.sonine3_rates (derivation/sonine.py's level 3, fresh byte for byte)."""
     free = [k for k in NAMES if k not in pinned]
-    res = [ev["dlnR"] - ev["dlnT"]] + [ev["d" + k] for k in free]
-    args = [eta_n, eta_t, q, r] + [so.COEFFICIENTS[k] for k in NAMES]
-    return free, sp.lambdify(args, res, "numpy")
+
+    def f(*args):
+        out = generated.sonine3_rates(*args)
+        return [out["dlnR"] - out["dlnT"]] + [out["d" + k] for k in free]
+
+    return free, f
 
 
 def cos2_of(v):
@@ -73,7 +76,9 @@ def solve_pinned(point, pinned, start=None):
     starts += [np.r_[np.log(r0), np.zeros(len(free))], np.r_[np.log(r0) + 0.1, 0.1 * np.ones(len(free))]]
     for s0 in starts:
         sol = root(F, s0, method="hybr")
-        if sol.success and np.all(np.abs(sol.x[1:]) < 3):
+        # hybr reports "no progress" when it starts on an exact root (the elastic rough equilibrium)
+        converged = sol.success or np.max(np.abs(F(sol.x))) < 1e-12
+        if converged and np.all(np.abs(sol.x[1:]) < 3):
             v = values(sol.x)
             v["stable"] = bool(np.all(np.linalg.eigvals(_jacobian(F, sol.x)).real < 0))
             return float(np.exp(sol.x[0])), v, sol.x
@@ -367,9 +372,10 @@ def _route_text(rows, grid):
         " within 1 % nearly everywhere, but cos² is not (b01 = 0 and the a00, b10 equations still assume a"
         " polynomial w-dependence). Not tried for lack of time: a closure whose w-weight is a Gaussian scale"
         " mixture (Student-t-like, tail-capable) derived with the sympy engine (per-particle variances λR),"
-        " and the exact Fourier-space solution of the Maxwell-like spin equation; the η_t → 0⁺ limit and"
-        " the reductions (van Noije–Ernst at η_t = 0, the elastic rough equilibrium) are not checked for"
-        " the prototype. Not emitted: it does not beat level 3 where level 3 has a root."
+        " and the exact Fourier-space solution of the Maxwell-like spin equation. The η_t → 0⁺ limit and"
+        " the reductions (van Noije–Ernst at η_t = 0, the elastic rough equilibrium) are in the next"
+        " section: the reductions hold, but the prototype has no limit η_t → 0⁺ (its tail model loses its"
+        " exponent). Not emitted: it does not beat level 3 where level 3 has a root."
     )
 
 

@@ -35,7 +35,7 @@ from roughgas.collision import collide
 from roughgas.parameters import etas
 
 from . import montecarlo as mc
-from . import smooth_route, spin_tail
+from . import quasi_smooth_limit, smooth_route, spin_tail
 from .cache import cached
 from .tables import Report
 
@@ -413,4 +413,5 @@ def report(progress=print, full=False):
     progress("  sonine: the spin distribution on the smooth side (DSMC, cached) ...")
     tails = spin_tail.add_sections(rep, progress, full)
     smooth_route.add_sections(rep, progress, full, tails)
+    quasi_smooth_limit.add_sections(rep, progress, full)
     return rep
