@@ -241,6 +241,9 @@ def test_threaded_steps_follow_the_threaded_baseline(fixed_cost):
     assert busy.process_seconds() == pytest.approx(steady.process_seconds())
     assert [n for n in busy.notes if "threaded baseline 2.00x" in n and "dsmc" in n]
     assert not any("md costs" in n for n in busy.notes) and not steady.notes
+    assert not any("upper bounds" in n for n in busy.notes)
+    overloaded = cost._with_notes(replace(cal, now=0.02, now_threaded=0.02 * (cost.OVERLOADED + 1)))
+    assert any("dsmc steps" in n and "upper bounds" in n for n in overloaded.notes)
 
 
 def test_the_threaded_baseline_restores_the_threads():

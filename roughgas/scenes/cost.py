@@ -19,6 +19,11 @@ model says so.
 
 ``RESCALE_ABOVE``
     The relative change of the baseline that rescales the predictions, 0.2.
+``OVERLOADED``
+    A threaded baseline this many times slower than at calibration (8) means more busy threads
+    than cores: a parallel loop then waits for time slices, the threaded workload (many short
+    loops) slows about 250x and the DSMC 2-25x, so the rescaled predictions are upper bounds,
+    and the model says so.
 ``CACHE_VERSION``
     The version of the cached calibrations' format: a new one calibrates again.
 ``OUTPUT_CODE``
@@ -51,11 +56,13 @@ __all__ = [
     "cpu_seconds",
     "others_busy",
     "RESCALE_ABOVE",
+    "OVERLOADED",
     "CACHE_VERSION",
     "OUTPUT_CODE",
 ]
 
 RESCALE_ABOVE = 0.2  # relative change of the baseline that rescales the predictions
+OVERLOADED = 8.0  # a threaded baseline this many times slower: more busy threads than cores
 CACHE_VERSION = 4  # 4: engines whose kernels are threaded store the threaded baseline
 
 
@@ -465,6 +472,12 @@ def _with_notes(model):
                 f"this machine runs the {kind} baseline {s:.2f}x as long as when the {what} costs"
                 " were calibrated: their predictions are rescaled"
             )
+            if threaded and s > OVERLOADED:
+                notes.append(
+                    f"other processes hold every core: the {what} steps' parallel loops wait for"
+                    " time slices, which slows them 2-25x (least at large N); their predictions"
+                    " are upper bounds"
+                )
     if model.busy:
         notes.append("a calibration was taken while the machine was busy: times may be off")
     return replace(model, notes=tuple(notes))
