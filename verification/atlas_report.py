@@ -190,11 +190,15 @@ def _csv(records):
 SEED_NOTE = (
     "The errors are the seeds' statistical errors (statistics.mean_error), not the total ones: the"
     " seeds share N, the window and so the biases.  var(z) < 1 means the bars are conservative, by"
-    " 1/sqrt(var(z)), about 10 % for cos2, r, a20 and a11: mean_error takes the larger of two"
-    " estimates of the correlation time (Sokal's windowed sum and the AR(1) form), which is biased"
-    " high where the two scatter; for cw2, whose series decorrelates within a few samples and where"
-    " both agree, var(z) is 0.98.  A sharper estimator needs the atlas run again: its stored steps"
-    " keep each run's error, not its series."
+    " 1/sqrt(var(z)), about 10 % for cos2, r, a20 and a11 (for cw2, whose series decorrelates within"
+    " a few samples, var(z) is 1.00), uniformly over eps_t and the window.  mean_error takes the"
+    " larger of two estimates of the correlation time, Sokal's windowed sum and the AR(1) form.  A"
+    " diagnostic outside this report (40 seeds at each of (0.9, -0.5, 0.4), (0.7, 0, 0.4) and"
+    " (0.5, 0.5, 0.4), windows of about 30 correlation times of r) found var(mean)/<err^2> of this"
+    " estimator between 0.54 and 1.12, and no sharper one among Sokal's sum alone (window constants"
+    " 6, 10, 15), the AR(1) form, Geyer's initial positive sequence and batch means; the cause is not"
+    " established.  A sharper estimator would need the atlas run again: its stored steps keep each"
+    " run's error, not its series."
 )
 
 
