@@ -56,8 +56,8 @@ API_MODULES = ("roughgas.theory", "roughgas.parameters", "roughgas.coefficients"
                "roughgas.statistics", "roughgas.collision", "roughgas.dsmc", "roughgas.md", "roughgas.sim",
                "roughgas.sim.protocol", "roughgas.sim.registry", "roughgas.scenes", "roughgas.scenes.scene",
                "roughgas.scenes.plan", "roughgas.scenes.runner", "roughgas.scenes.budget",
-               "roughgas.scenes.cost", "roughgas.scenes.baseline", "roughgas.scenes.executors",
-               "roughgas.scenes.store",
+               "roughgas.scenes.cost", "roughgas.scenes.baseline", "roughgas.scenes.calibration",
+               "roughgas.scenes.executors", "roughgas.scenes.store",
                "roughgas.atlas", "generated")  # fmt: skip
 
 

@@ -11,7 +11,7 @@ from pathlib import Path
 
 import pytest
 
-from roughgas.scenes import cli, cost, execute, plan, runner, scene, tables
+from roughgas.scenes import calibration, cli, cost, execute, plan, runner, scene, tables
 from roughgas.sim import registry
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -163,9 +163,9 @@ def test_workers_below_one_exit_2(option):
 def _cache(model, folder):
     """Write a model's parts where cost.load finds them (a fixed, not a measured, calibration)."""
     proc = {"startup": model.startup, "output": model.output, "baseline": model.baseline, "busy": False}
-    cost._store(folder / f"cost-process-{cost.machine_key('process')}.json", proc)
+    calibration.store(folder / f"cost-process-{cost.machine_key('process')}.json", proc)
     for name, ec in model.engines.items():
-        cost._store(folder / f"cost-{name}-{cost.machine_key(name)}.json", asdict(ec))
+        calibration.store(folder / f"cost-{name}-{cost.machine_key(name)}.json", asdict(ec))
 
 
 def test_simulation_commands_predict_and_refuse_above_max_seconds(fixed_cost, tmp_path, monkeypatch):
