@@ -193,12 +193,14 @@ SEED_NOTE = (
     " 1/sqrt(var(z)), about 10 % for cos2, r, a20 and a11 (for cw2, whose series decorrelates within"
     " a few samples, var(z) is 1.00), uniformly over eps_t and the window.  mean_error takes the"
     " larger of two estimates of the correlation time, Sokal's windowed sum and the AR(1) form.  A"
-    " diagnostic outside this report (40 seeds at each of (0.9, -0.5, 0.4), (0.7, 0, 0.4) and"
-    " (0.5, 0.5, 0.4), windows of about 30 correlation times of r) found var(mean)/<err^2> of this"
-    " estimator between 0.54 and 1.12, and no sharper one among Sokal's sum alone (window constants"
-    " 6, 10, 15), the AR(1) form, Geyer's initial positive sequence and batch means; the cause is not"
-    " established.  A sharper estimator would need the atlas run again: its stored steps keep each"
-    " run's error, not its series."
+    " diagnostic outside this report (160 seeds at (0.7, 0, 0.4) and (0.9, -0.5, 0.4), N = 2e4,"
+    " windows of 200 collisions per particle, 30-50 correlation times of r) reproduces it:"
+    " var(mean)/<err^2> = 0.70-0.85 for this estimator, since the AR(1) form, which dominates it, is"
+    " biased high (0.71-0.97), while Sokal's sum alone is biased low for r (1.22-1.46) and sharp for"
+    " cos2 (1.00-1.03).  Their mean was within 4 % at both points (0.96-1.00), but scattered"
+    " 0.66-1.54 at 40 other seeds at three points (+-0.23 each): not yet a validated replacement.  A"
+    " new estimator would need the atlas run again: its stored steps keep each run's error, not its"
+    " series."
 )
 
 
