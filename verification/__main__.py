@@ -18,6 +18,7 @@ REPORTS = {
     "accuracy": "verification.accuracy",
     "cost-pairs": "verification.cost_pairs",
     "finite-n": "verification.finite_n",
+    "error-bars": "verification.error_bars",
 }
 COMMANDS = {"atlas": "verification.atlas"}  # commands with options of their own
 

@@ -192,15 +192,13 @@ SEED_NOTE = (
     " seeds share N, the window and so the biases.  var(z) < 1 means the bars are conservative, by"
     " 1/sqrt(var(z)), about 10 % for cos2, r, a20 and a11 (for cw2, whose series decorrelates within"
     " a few samples, var(z) is 1.00), uniformly over eps_t and the window.  mean_error takes the"
-    " larger of two estimates of the correlation time, Sokal's windowed sum and the AR(1) form.  A"
-    " diagnostic outside this report (160 seeds at (0.7, 0, 0.4) and (0.9, -0.5, 0.4), N = 2e4,"
-    " windows of 200 collisions per particle, 30-50 correlation times of r) reproduces it:"
-    " var(mean)/<err^2> = 0.70-0.85 for this estimator, since the AR(1) form, which dominates it, is"
-    " biased high (0.71-0.97), while Sokal's sum alone is biased low for r (1.22-1.46) and sharp for"
-    " cos2 (1.00-1.03).  Their mean was within 4 % at both points (0.96-1.00), but scattered"
-    " 0.66-1.54 at 40 other seeds at three points (+-0.23 each): not yet a validated replacement.  A"
-    " new estimator would need the atlas run again: its stored steps keep each run's error, not its"
-    " series."
+    " larger of two estimates of the correlation time, Sokal's windowed sum and the AR(1) form."
+    " reports/error-bars.md measures it with 160 seeds at (0.7, 0, 0.4) and (0.9, -0.5, 0.4) at the"
+    " atlas's windows (30-50 correlation times of r): var(mean)/<err^2> = 0.86-1.08 (+-0.11 each;"
+    " an earlier independent set gave 0.70-0.85), so the estimator is mildly conservative, as here."
+    " No alternative it tries is sharp for both quantities: Sokal's sum alone is too small for r"
+    " (1.57-1.63), and the mean of the two estimates reaches 1.36.  A new estimator would also need"
+    " the atlas run again: its stored steps keep each run's error, not its series."
 )
 
 
