@@ -21,7 +21,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["MeanError", "ar1_time", "autocorrelation", "integrated_time", "mean_error"]
+__all__ = ["MeanError", "ar1_time", "autocorrelation", "integrated_time", "mean_error", "mean_variance"]
 
 WINDOW_C = 6.0  # Sokal's window constant
 MIN_EFFECTIVE = 10.0  # below this many independent samples an error bar is itself uncertain
@@ -205,6 +205,38 @@ def ar1_time(x):
     return (1.0 + p) / (1.0 - p) - 2.0 * p * (1.0 - p**n) / (n * (1.0 - p) ** 2)
 
 
+def mean_variance(x, tau):
+    """Compute the variance of the mean of a correlated series for a given tau_int.
+
+    var(mean) = sigma^2 tau_int/n with the sample variance corrected for the finite window,
+    sigma^2 = s^2 (n - 1)/(n - tau_int); tau_int is capped at n - 1.  `mean_error` uses it with
+    its own tau_int.
+
+    Parameters
+    ----------
+    x : array_like
+        The series, one value per sampling instant, 1-d, at least 2 samples.
+    tau : float
+        The integrated autocorrelation time in samples, >= 1.
+
+    Returns
+    -------
+    float
+        The variance of the series' mean.
+
+    Examples
+    --------
+    >>> from roughgas import statistics
+    >>> statistics.mean_variance([1.0, 2.0, 3.0, 4.0], 1.0)
+    0.4166666666666667
+    """
+    x = np.asarray(x, float)
+    n = len(x)
+    tau = min(tau, n - 1.0)
+    var = float(np.var(x, ddof=1)) * (n - 1) / (n - tau)
+    return var * tau / n
+
+
 def mean_error(x):
     """Compute the mean of a correlated series with its standard error.
 
@@ -247,7 +279,5 @@ def mean_error(x):
         return MeanError(None, None, None, 0)
     if n < 4:
         return MeanError(float(x.mean()), None, None, n)
-    tau = max(integrated_time(x), ar1_time(x), 1.0)
-    tau = min(tau, n - 1.0)
-    var = float(np.var(x, ddof=1)) * (n - 1) / (n - tau)
-    return MeanError(float(x.mean()), math.sqrt(var * tau / n), tau, n)
+    tau = min(max(integrated_time(x), ar1_time(x), 1.0), n - 1.0)
+    return MeanError(float(x.mean()), math.sqrt(mean_variance(x, tau)), tau, n)

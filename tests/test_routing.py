@@ -12,6 +12,7 @@ import os
 import types
 from argparse import Namespace
 from collections import namedtuple
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -99,6 +100,11 @@ def test_a_cos2_error_target_plans_a_mix_of_routes(fake_atlas, fixed_cost):
     steps = sum(s.predicted_seconds for s in pl.steps)
     assert pl.predicted_seconds == pytest.approx(pl.startup_seconds + pl.planning_seconds + steps)
     assert plan.schedule(pl)["total"] >= pl.planning_seconds + steps
+    longer = replace(pl, planning_seconds=pl.planning_seconds + 100.0)  # once, in the main process
+    for workers in (1, 2):
+        assert plan.schedule(longer, workers)["wall"] == pytest.approx(
+            plan.schedule(pl, workers)["wall"] + 100.0
+        )
 
 
 @pytest.mark.parametrize(

@@ -71,8 +71,9 @@ REFINED = (
 )  # fmt: skip
 REFINE = 0.65
 REFINE_MORE = {(0.7, 0.6, 0.1): 0.5}  # at 0.65 its r stayed at 0.308 %
-for _p in REFINED:
-    BLOCKS[f"refined-en{_p[0]}-et{_p[1]}-q{_p[2]:.3g}"] = tuple((x,) for x in _p)
+# block name -> its factor on TARGETS
+SCALES = {f"refined-en{p[0]}-et{p[1]}-q{p[2]:.3g}": REFINE_MORE.get(p, REFINE) for p in REFINED}
+BLOCKS.update({name: tuple((x,) for x in p) for name, p in zip(SCALES, REFINED)})
 OBSERVED = ("cos2", "r", *CUMULANTS)
 DEFAULT_OUT = ROOT / ".cache" / "atlas"
 DATA = ROOT / "roughgas" / "data" / "atlas.json"
@@ -90,7 +91,7 @@ def block_scene(name):
     """The scene of one block: its grid, the DSMC with SEEDS seeds, the TARGETS."""
     en, et, q = BLOCKS[name]
     explicit = name == "corner"
-    scale = REFINE_MORE.get((en[0], et[0], q[0]), REFINE) if name.startswith("refined-") else 1.0
+    scale = SCALES.get(name, 1.0)
     return scene.parse(
         {
             "title": f"HCS atlas, block {name}",
@@ -217,10 +218,8 @@ def collect(results):
             rec = {"eps_n": p[0], "eps_t": p[1], "q": p[2], "block": b}
             rec.update(_point(rows, cs, bud, rows[0]["particles"]))
             out.append(correct_finite_n(rec, measured))
-    refined = {(r["eps_n"], r["eps_t"], r["q"]) for r in out if r["block"].startswith("refined-")}
-    out = [
-        r for r in out if r["block"].startswith("refined-") or (r["eps_n"], r["eps_t"], r["q"]) not in refined
-    ]
+    refined = {(r["eps_n"], r["eps_t"], r["q"]) for r in out if r["block"] in SCALES}
+    out = [r for r in out if r["block"] in SCALES or (r["eps_n"], r["eps_t"], r["q"]) not in refined]
     return sorted(out, key=lambda r: (r["q"], r["eps_n"], r["eps_t"]))
 
 
@@ -267,6 +266,7 @@ __all__ = [
     "DATA",
     "REFINE",
     "REFINED",
+    "SCALES",
     "SEEDS",
     "TARGETS",
     "block_scene",

@@ -53,7 +53,7 @@ def _batch(x, batches=20):
 
 
 ESTIMATORS = {
-    "runtime: max(Sokal, AR(1))": lambda x: max(statistics.integrated_time(x), statistics.ar1_time(x)),
+    "runtime: max(Sokal, AR(1))": lambda x: statistics.mean_error(x).tau_int,
     "Sokal (c = 6)": statistics.integrated_time,
     "AR(1)": statistics.ar1_time,
     "mean of Sokal and AR(1)": lambda x: 0.5 * (statistics.integrated_time(x) + statistics.ar1_time(x)),
@@ -63,10 +63,8 @@ ESTIMATORS = {
 
 
 def stderr2(x, tau):
-    """var(mean) of a series for a given tau_int, with mean_error's finite-window correction."""
-    n = len(x)
-    tau = min(max(tau, 1.0), n - 1.0)
-    return float(np.var(x, ddof=1)) * (n - 1) / (n - tau) * tau / n
+    """var(mean) of a series for a given tau_int (floored at 1), as mean_error computes it."""
+    return statistics.mean_variance(x, max(tau, 1.0))
 
 
 def ratios(series):

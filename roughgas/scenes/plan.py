@@ -316,7 +316,10 @@ def _routed(scene, cost):
     steps, warnings, notes, startup, sims = _theory_steps(scene, chosen.routes), [*chosen.warnings], (), 0, []
     if chosen.simulated:
         sim_scene, sec = routing.simulation(scene)
-        cost = cost_mod.load(engines=[sec.engine]) if cost is None else cost
+        if cost is None:  # loading (or calibrating) the model is not part of what a run repeats
+            t_load = time.perf_counter()
+            cost = cost_mod.load(engines=[sec.engine])
+            t0 += time.perf_counter() - t_load
         sims = _sim_steps(sim_scene, sec, cost, warnings, chosen.simulated)
         notes, startup = cost.notes, cost.process_seconds()
     picks = routing.priced(chosen.picks, sims)
@@ -412,12 +415,13 @@ def schedule(plan, workers=1, done=frozenset()):
     loads = [load] * max(1, workers)
     for t in runs:
         loads[loads.index(min(loads))] += t
-    startup = plan.startup_seconds + plan.planning_seconds  # a run plans again
+    startup = plan.startup_seconds
+    once = plan.planning_seconds + theory_s  # in the main process only (a run plans again)
     return {
         "workers": workers,
-        "total": startup + theory_s + load + sum(runs),
-        "critical_path": startup + theory_s + load + (runs[0] if runs else 0.0),
-        "wall": startup * (2 if workers > 1 else 1) + theory_s + max(loads),
+        "total": startup + once + load + sum(runs),
+        "critical_path": startup + once + load + (runs[0] if runs else 0.0),
+        "wall": startup * (2 if workers > 1 else 1) + once + max(loads),
         "steps_to_run": len(todo),
         "steps_done": len(sims) - len(todo),
     }
